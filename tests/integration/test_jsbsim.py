@@ -3,10 +3,14 @@
 Skips, saying why, without the optional extra ``spaceplane[jsbsim]``.
 
 Compared states: JSBSim's FGLinearization (Vt, Alpha, Theta, Q | Beta, Phi, P, R) rows and columns,
-converted to the paper's (alpha, q, u, theta | beta, p, r, Phi) with u = V cos(alpha) cos(beta);
-altitude, latitude, longitude and heading are held, as in the paper's states (``modes --states
-paper``; ``--states full`` is not on this branch). Tolerances are the issue's: 2 % for the textbook
-aircraft, 1 % for the NAL Spaceplane at Mach 4. What remains, and why (measured):
+converted to the paper's (alpha, q, u, theta | beta, p, r, Phi) with u = V cos(alpha) cos(beta)
+(exactly, with the drift term away from an equilibrium); altitude, latitude, longitude and heading
+are held, as in the paper's states (``modes --states paper``). Against ``modes --states full
+--earth spherical --gravity exact`` (the export's physics) the altitude is a ninth state on both
+sides (JSBSim's Alt). Both sides' roots are classified by the same :func:`mode_sets` (longitudinal
+block alpha, q, u, theta [, h]; lateral beta, p, r, Phi) and paired within each mode in sorted
+order. Tolerances are the issue's: 2 % for the textbook aircraft, 1 % for the NAL Spaceplane at
+Mach 4. What remains, and why (measured):
 
 * gravity: JSBSim's mu/r^2 at h0 is below the linear model's constant g by 0.38 % (B747, 12.2 km)
   and 0.56 % (NAL, 17.8 km): the u row's theta entry, and the phugoid;
@@ -14,9 +18,16 @@ aircraft, 1 % for the NAL Spaceplane at Mach 4. What remains, and why (measured)
   the 1/(1 - k) factor of eq (16)'s solved alpha-dot is missing from its alpha row
   (k = 0.66 % for the B747 with C_Z,alpha-dot = 5.9; 2e-5 for the NAL): 0.33 % in its short period;
 * Mach-interpolated tables: dC/dM terms the linear model (frozen at M0) does not have, 0.2 % in
-  the NAL's alpha columns, 11 % in its phugoid (not compared).
+  the NAL's alpha columns, 11 % in its phugoid (not compared);
+* with altitude as a state (NAL, Mach 4): FGLinearization's alpha-dot ignores the altitude (its
+  state-space ``run`` stops after one frame when only Alt moved, and FGAuxiliary's alpha-dot is of
+  the frame before), 0.39 % in the unstable short-period root; and JSBSim's Euler-angle rates are
+  relative to the Earth, not the local horizon, so its theta and Phi rows lack the horizon's
+  turning at V/r: 5e-4 in the spiral. With those two terms put right every root, phugoid and height
+  mode included, agrees to 1e-4.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -26,6 +37,7 @@ jsbsim = pytest.importorskip("jsbsim", reason="JSBSim is the optional extra spac
 
 from spaceplane.cli import main  # noqa: E402
 from spaceplane.dynamics.modes import analyse_modes, mode_sets  # noqa: E402
+from spaceplane.dynamics.sixdof import FULL_STATES  # noqa: E402
 from spaceplane.interop import jsbsim as J  # noqa: E402
 from spaceplane.interop.jsbsim_export import build_export, write_export  # noqa: E402
 from spaceplane.vehicles import load_vehicle  # noqa: E402
@@ -39,15 +51,25 @@ def _flight(tmp_path, vehicle_id, mach, gains="none"):
     return J.start(J.load(ex, tmp_path / vehicle_id))
 
 
-def _relative_root_errors(flight, vehicle_id, mach, modes=LATERAL_AND_SHORT):
-    ours = analyse_modes(load_vehicle(vehicle_id), [mach])[0]
-    theirs = mode_sets([J.linearise(flight).paper])[0]
+def _root_errors(theirs, ours, modes):
+    """Largest relative root difference per mode, roots paired in sorted order within a mode."""
     out = {}
     for m in modes:
         a = np.sort_complex(np.asarray(getattr(theirs, m).eigenvalues))
         b = np.sort_complex(np.asarray(getattr(ours, m).eigenvalues))
         out[m] = float(np.max(np.abs(a - b) / np.abs(b)))
     return out
+
+
+def _relative_root_errors(flight, vehicle_id, mach, modes=LATERAL_AND_SHORT):
+    ours = analyse_modes(load_vehicle(vehicle_id), [mach])[0]
+    return _root_errors(mode_sets([J.linearise(flight).paper])[0], ours, modes)
+
+
+def _modes_states_full(mach):
+    """``spaceplane modes --states full --earth spherical --gravity exact --mach M``: the export's
+    physics (non-rotating sphere, mu/r^2; gravity by direction cosines, JSBSim's only kind)."""
+    return analyse_modes(load_vehicle("nal-spaceplane"), [mach], states="full", earth="spherical", gravity="exact")[0]
 
 
 def test_cli_export_loads_in_jsbsim_without_warning(tmp_path, capfd):
@@ -118,6 +140,83 @@ def test_nal_mach4_short_period_and_lateral_roots_within_1_percent(tmp_path):
     flight = _flight(tmp_path, "nal-spaceplane", 4.0)
     errors = _relative_root_errors(flight, "nal-spaceplane", 4.0)
     assert max(errors.values()) < 0.01, errors
+
+
+LATERAL_SHORT_PERIOD = ("short_period", "dutch_roll", "roll", "spiral")
+
+
+@pytest.mark.parametrize("mach_dependence", ["frozen", "interpolated"])
+def test_nal_mach4_roots_within_1_percent_of_modes_states_full(tmp_path, mach_dependence):
+    """JSBSim's 9 states (Vt, Alpha, Theta, Q, Beta, Phi, P, R, Alt) against ``modes --states full``'s
+    (alpha, beta, u, p, q, r, theta, Phi, h). Measured: short period 0.39 % (frozen tables, the
+    linear model's) and 0.35 % (the export's default Mach tables), dutch roll 6e-7, roll 2e-6,
+    spiral 5e-4."""
+    ex = build_export(load_vehicle(), 4.0, gains="none", mach_dependence=mach_dependence)
+    write_export(ex, tmp_path / "jsb")
+    lin = J.linearise(J.start(J.load(ex, tmp_path / "jsb")))
+    assert lin.full.state_names == FULL_STATES
+    errors = _root_errors(mode_sets([lin.full])[0], _modes_states_full(4.0), LATERAL_SHORT_PERIOD)
+    assert max(errors.values()) < 0.01, errors
+
+
+def _settled_altitude_column(flight, dh_ft=10.0):
+    """d/dAlt of JSBSim's (Vt-dot, alpha-dot, q-dot) [per ft], each side run to a settled frame
+    (two run_ic: FGAuxiliary's alpha-dot comes from the accelerations of the frame before)."""
+    fdm = flight.fdm
+    h0 = fdm["ic/h-sl-ft"]
+
+    def rates():
+        uvw = np.array([fdm[f"velocities/{c}-fps"] for c in "uvw"])
+        uvw_dot = np.array([fdm[f"accelerations/{c}dot-ft_sec2"] for c in "uvw"])
+        return np.array([uvw @ uvw_dot / np.linalg.norm(uvw), fdm["aero/alphadot-rad_sec"],
+                         fdm["accelerations/qdot-rad_sec2"]])
+
+    sides = []
+    for h in (h0 + dh_ft, h0 - dh_ft):
+        fdm["ic/h-sl-ft"] = h
+        assert fdm.run_ic() and fdm.run_ic()
+        sides.append(rates())
+    fdm["ic/h-sl-ft"] = h0
+    assert fdm.run_ic() and fdm.run_ic()
+    return (sides[0] - sides[1]) / (2 * dh_ft)
+
+
+def test_nal_mach4_full_states_differences_are_two_named_terms(tmp_path):
+    """The two named terms account for every root's difference against ``modes --states full``.
+
+    1. FGLinearization's alpha row has no altitude column (-7e-10 1/(ft s) against our 2.78e-7): its
+       alpha-dot is of the frame before. JSBSim's own model, run to a settled frame at Alt +- 10 ft,
+       has ours (the lift's density gradient).
+    2. Its theta and Phi rows are Euler-angle rates relative to the Earth: they differ from ours by
+       the local horizon's turning, at most V0/(r cos theta0) (2.06e-4 1/s, Phi's beta column).
+    With JSBSim's settled altitude column and our kinematic rows (measured): every root, phugoid and
+    height mode included, within 2.3e-5; without, the phugoid is 57 % off and the height root 27 times.
+    """
+    ex = build_export(load_vehicle(), 4.0, gains="none", mach_dependence="frozen")
+    write_export(ex, tmp_path / "jsb")
+    flight = J.start(J.load(ex, tmp_path / "jsb"))
+    lin = J.linearise(flight)
+    ours = _modes_states_full(4.0)
+    i = {n: k for k, n in enumerate(lin.state_names)}
+    rows = [i["Vt"], i["Alpha"], i["Q"]]
+    settled = _settled_altitude_column(flight)
+    ours_alpha_h = ours.model.A[FULL_STATES.index("alpha"), FULL_STATES.index("h")] * 0.3048  # per ft
+    assert abs(lin.A[i["Alpha"], i["Alt"]]) < 0.01 * ours_alpha_h
+    assert settled[1] == pytest.approx(ours_alpha_h, rel=1e-3)
+    kin = [FULL_STATES.index("theta"), FULL_STATES.index("phi")]
+    fc = ex.reference
+    transport = fc.V_mps / (load_vehicle().environment.planet_radius_m + fc.h_m) / math.cos(fc.theta_rad)
+    gap = np.max(np.abs(lin.full.A[kin, :] - ours.model.A[kin, :]))
+    assert 0.5 * transport < gap <= transport * (1 + 1e-3)
+    A = lin.A.copy()
+    A[rows, i["Alt"]] = settled
+    A_full, _ = J.in_our_states(A, lin.B, lin.state_names, lin.input_names, lin.x0, lin.drift, FULL_STATES, ex)
+    A_full[kin, :] = ours.model.A[kin, :]
+    all_modes = LATERAL_SHORT_PERIOD + ("phugoid", "height")
+    put_right = _root_errors(mode_sets([dataclasses.replace(lin.full, A=A_full)])[0], ours, all_modes)
+    assert max(put_right.values()) < 1e-4, put_right
+    as_is = _root_errors(mode_sets([lin.full])[0], ours, all_modes)
+    assert as_is["phugoid"] > 0.1 and as_is["height"] > 1.0
 
 
 def test_fly_returns_time_histories_from_the_reference_point(tmp_path):

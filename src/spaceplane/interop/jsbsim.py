@@ -18,10 +18,11 @@ it every function raises one :class:`~spaceplane.errors.SpaceplaneError` saying 
 * :func:`linearise` runs ``jsbsim.FGLinearization`` at the current state and returns its 12-state
   model and, converted into the paper's states (eq 20: alpha, beta, u, p, q, r, theta, Phi; SI),
   a :class:`~spaceplane.dynamics.linearize.LinearModel` whose modes classify as ``spaceplane modes``
-  does. The conversion: ``u = V cos(alpha) cos(beta)``, so ``du = cos(alpha0) dV - V0 sin(alpha0)
-  d(alpha)`` at beta0 = 0 (V from ft/s); the longitudinal block is JSBSim's (Vt, Alpha, Theta, Q)
-  rows and columns and the lateral one its (Beta, Phi, P, R), with altitude, latitude, longitude
-  and heading held (the paper's states: their columns are left out).
+  does, and the same with the altitude h as a ninth state (``modes --states full``). JSBSim's
+  (Vt, Alpha, Theta, Q, Beta, Phi, P, R, Alt) rows and columns are kept, latitude, longitude and
+  heading held. The conversion is exact also away from an equilibrium (the reference points of
+  an ascent accelerate): ``u = V cos(alpha) cos(beta)`` is nonlinear, so besides its Jacobian the
+  Hessian contracted with the drift enters (:func:`in_our_states`).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import numpy as np
 
 from spaceplane.dynamics.eom import INPUT_NAMES, INPUT_UNITS, STATE_NAMES, STATE_UNITS
 from spaceplane.dynamics.linearize import LinearModel
+from spaceplane.dynamics.sixdof import FULL_STATES, FULL_UNITS
 from spaceplane.errors import SpaceplaneError
 from spaceplane.interop.jsbsim_export import FT, INPUT_RAD, LBF, THRUST_INPUT
 
@@ -59,9 +61,9 @@ _PROPS = {"alpha_deg": ("aero/alpha-deg", 1.0), "beta_deg": ("aero/beta-deg", 1.
 ADAMS_BASHFORTH_4 = 5
 _INTEGRATORS = ("simulation/integrator/rate/rotational", "simulation/integrator/rate/translational",
                 "simulation/integrator/position/rotational", "simulation/integrator/position/translational")
-#: JSBSim's state names (FGLinearization) and the paper's states they map to.
-JSBSIM_LONGITUDINAL = ("Vt", "Alpha", "Theta", "Q")
-JSBSIM_LATERAL = ("Beta", "Phi", "P", "R")
+#: Our states (eq 20, and h of ``modes --states full``) and JSBSim's (FGLinearization) they come from.
+JSBSIM_STATES = {"alpha": "Alpha", "beta": "Beta", "u": "Vt", "p": "P", "q": "Q", "r": "R", "theta": "Theta",
+                 "phi": "Phi", "h": "Alt"}
 
 
 def available() -> bool:
@@ -307,6 +309,12 @@ class JSBSimLinearisation:
         The state it linearised about.
     paper : LinearModel
         The model in the paper's states and inputs (eq 20-21, SI), altitude and position held.
+    full : LinearModel
+        The same with the altitude h [m] as a ninth state (the states of ``spaceplane modes
+        --states full``); latitude, longitude and heading held.
+    drift : dict
+        JSBSim's dVt/dt [ft/s^2], d(alpha)/dt and d(beta)/dt [rad/s] at x0, which the conversion
+        to u = V cos(alpha) cos(beta) needs away from an equilibrium.
     """
 
     A: np.ndarray
@@ -316,14 +324,89 @@ class JSBSimLinearisation:
     input_names: tuple
     x0: np.ndarray
     paper: LinearModel
+    full: LinearModel
+    drift: dict
 
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of the full 12-state JSBSim model [1/s]."""
         return np.linalg.eigvals(self.A)
 
 
+def _drift(fdm) -> dict:
+    """dVt/dt, d(alpha)/dt, d(beta)/dt at the current state: the derivatives FGLinearization
+    differentiates (FGStateSpace's ``getDeriv``: u . du/dt / Vt, FGAuxiliary's alpha-dot, beta-dot)."""
+    uvw = np.array([fdm["velocities/u-fps"], fdm["velocities/v-fps"], fdm["velocities/w-fps"]])
+    uvw_dot = np.array([fdm["accelerations/udot-ft_sec2"], fdm["accelerations/vdot-ft_sec2"],
+                        fdm["accelerations/wdot-ft_sec2"]])
+    return {"Vt": float(uvw @ uvw_dot / np.linalg.norm(uvw)), "Alpha": float(fdm["aero/alphadot-rad_sec"]),
+            "Beta": float(fdm["aero/betadot-rad_sec"])}
+
+
+def in_our_states(A, B, state_names, input_names, x0, drift, ours, export):
+    """JSBSim's (A, B) in our states ``ours`` (:data:`STATE_NAMES`, with ``"h"`` for the full ones).
+
+    Parameters
+    ----------
+    A, B : ndarray
+        JSBSim's 12-state model in FGLinearization's units (:attr:`JSBSimLinearisation.A`, ``.B``,
+        or an edited copy).
+    state_names, input_names : sequence of str
+        JSBSim's state and input names, in the order of ``A`` and ``B``.
+    x0 : ndarray
+        The state linearised about.
+    drift : dict
+        :attr:`JSBSimLinearisation.drift`.
+    ours : sequence of str
+        Our states, a selection of :data:`JSBSIM_STATES`' keys.
+    export : JSBSimExport
+        For the inputs' scaling (position limits, reference thrust).
+
+    Returns
+    -------
+    A, B : ndarray
+        In SI and radians; inputs elevator, aileron, rudder [rad], thrust [N].
+
+    Notes
+    -----
+    The states map one to one but for u = V cos(alpha) cos(beta) (V from ft/s) and h [m] from
+    Alt [ft]: z = psi(x). The right-hand side in z is D psi(x) f(x), so its Jacobian is
+    (D psi A + D^2 psi[f0]) D psi^-1, where the second term (the Hessian of u contracted with
+    the drift f0 = (dVt/dt, d(alpha)/dt, d(beta)/dt)) is zero only at an equilibrium: at the NAL's
+    Mach 4 point, which accelerates at 6.5 m/s^2 with d(alpha)/dt = 5.6e-4 rad/s, it is -1.06 m/s^2
+    per rad in the u row's alpha column, 80 % of that entry.
+    """
+    ours = tuple(ours)
+    jsb = tuple(JSBSIM_STATES[s] for s in ours)
+    idx = {n: i for i, n in enumerate(state_names)}
+    sel = [idx[n] for n in jsb]
+    uidx = {n: i for i, n in enumerate(input_names)}
+    Aj = A[np.ix_(sel, sel)]
+    Bj = B[np.ix_(sel, [uidx["DeCmd"], uidx["DaCmd"], uidx["DrCmd"], uidx["ThtlCmd"]])]
+    V0, a0, b0 = x0[idx["Vt"]] * FT, x0[idx["Alpha"]], x0[idx["Beta"]]
+    ca, sa, cb, sb = math.cos(a0), math.sin(a0), math.cos(b0), math.sin(b0)
+    Vd, ad, bd = drift["Vt"] * FT, drift["Alpha"], drift["Beta"]
+    n = len(ours)
+    T = np.zeros((n, n))  # D psi, rows ours, columns jsb (same order)
+    for k, name in enumerate(ours):
+        T[k, k] = FT if name == "h" else 1.0
+    u, col = ours.index("u"), {s: k for k, s in enumerate(ours)}
+    T[u, col["u"]] = ca * cb * FT
+    T[u, col["alpha"]] = -V0 * sa * cb
+    T[u, col["beta"]] = -V0 * ca * sb
+    H = np.zeros((n, n))  # D^2 u [f0]: d/dx_j (sum_k du/dx_k f0_k) at fixed f0
+    H[u, col["u"]] = (-sa * cb * ad - ca * sb * bd) * FT
+    H[u, col["alpha"]] = -sa * cb * Vd - V0 * ca * cb * ad + V0 * sa * sb * bd
+    H[u, col["beta"]] = -ca * sb * Vd + V0 * sa * sb * ad - V0 * ca * cb * bd
+    A_ours = (T @ Aj + H) @ np.linalg.inv(T)
+    # Inputs: elevator, aileron, rudder [rad] = norm * position limit; thrust [N] = 2 T0 throttle.
+    lim = {s: math.radians(export.actuators[s].position_limit_deg) for s in ("elevator", "aileron", "rudder")}
+    B_ours = T @ np.column_stack([Bj[:, 0] / lim["elevator"], Bj[:, 1] / lim["aileron"], Bj[:, 2] / lim["rudder"],
+                                  Bj[:, 3] / (2.0 * export.reference.thrust_N)])
+    return A_ours, B_ours
+
+
 def linearise(flight: Flight) -> JSBSimLinearisation:
-    """FGLinearization at the current state, also in the paper's states.
+    """FGLinearization at the current state, also in the paper's states (with and without altitude).
 
     Parameters
     ----------
@@ -336,40 +419,19 @@ def linearise(flight: Flight) -> JSBSimLinearisation:
     JSBSimLinearisation
     """
     js = _require()
+    drift = _drift(flight.fdm)
     lin = js.FGLinearization(flight.fdm)
     A = np.array(lin.system_matrix, dtype=float)
     B = np.array(lin.input_matrix, dtype=float)
-    names = tuple(lin.x_names)
+    names, inputs = tuple(lin.x_names), tuple(lin.u_names)
     x0 = np.array(lin.x0, dtype=float)
     ex = flight.export
-    idx = {n: i for i, n in enumerate(names)}
-    V0 = x0[idx["Vt"]] * FT
-    a0 = x0[idx["Alpha"]]
-    b0 = x0[idx["Beta"]]
-    jsb = JSBSIM_LONGITUDINAL + JSBSIM_LATERAL
-    sel = [idx[n] for n in jsb]
-    Aj, Bj = A[np.ix_(sel, sel)], B[sel, :]
-    # x_paper = T x_jsbsim (SI), rows in STATE_NAMES order.
-    T = np.zeros((8, 8))
-    col = {n: k for k, n in enumerate(jsb)}
-    T[STATE_NAMES.index("alpha"), col["Alpha"]] = 1.0
-    T[STATE_NAMES.index("beta"), col["Beta"]] = 1.0
-    u = STATE_NAMES.index("u")
-    T[u, col["Vt"]] = math.cos(a0) * math.cos(b0) * FT
-    T[u, col["Alpha"]] = -V0 * math.sin(a0) * math.cos(b0)
-    T[u, col["Beta"]] = -V0 * math.cos(a0) * math.sin(b0)
-    for ours, theirs in (("p", "P"), ("q", "Q"), ("r", "R"), ("theta", "Theta"), ("phi", "Phi")):
-        T[STATE_NAMES.index(ours), col[theirs]] = 1.0
-    A_paper = T @ Aj @ np.linalg.inv(T)
-    # Inputs: elevator, aileron, rudder [rad] = norm * position limit; thrust [N] = 2 T0 throttle.
-    uidx = {n: i for i, n in enumerate(lin.u_names)}
-    lim = {s: math.radians(ex.actuators[s].position_limit_deg) for s in ("elevator", "aileron", "rudder")}
-    Bp = np.column_stack([Bj[:, uidx["DeCmd"]] / lim["elevator"], Bj[:, uidx["DaCmd"]] / lim["aileron"],
-                          Bj[:, uidx["DrCmd"]] / lim["rudder"], Bj[:, uidx["ThtlCmd"]] / (2.0 * ex.reference.thrust_N)])
-    B_paper = T @ Bp
-    paper = LinearModel(A=A_paper, B=B_paper, state_names=STATE_NAMES, state_units=STATE_UNITS,
-                        input_names=INPUT_NAMES, input_units=INPUT_UNITS, drift=np.zeros(8),
-                        mach=float(flight.fdm["velocities/mach"]), name="full", config="jsbsim",
-                        condition=ex.reference.to_dict())
-    return JSBSimLinearisation(A=A, B=B, state_names=names, state_units=tuple(lin.x_units),
-                               input_names=tuple(lin.u_names), x0=x0, paper=paper)
+    models = {}
+    for kind, states, units in (("paper", STATE_NAMES, STATE_UNITS), ("full", FULL_STATES, FULL_UNITS)):
+        A_ours, B_ours = in_our_states(A, B, names, inputs, x0, drift, states, ex)
+        models[kind] = LinearModel(A=A_ours, B=B_ours, state_names=states, state_units=units,
+                                   input_names=INPUT_NAMES, input_units=INPUT_UNITS, drift=np.zeros(len(states)),
+                                   mach=float(flight.fdm["velocities/mach"]), name="full", config="jsbsim",
+                                   condition=ex.reference.to_dict())
+    return JSBSimLinearisation(A=A, B=B, state_names=names, state_units=tuple(lin.x_units), input_names=inputs,
+                               x0=x0, paper=models["paper"], full=models["full"], drift=drift)
