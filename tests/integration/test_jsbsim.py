@@ -72,14 +72,16 @@ def _modes_states_full(mach):
     return analyse_modes(load_vehicle("nal-spaceplane"), [mach], states="full", earth="spherical", gravity="exact")[0]
 
 
-def test_cli_export_loads_in_jsbsim_without_warning(tmp_path, capfd):
+@pytest.mark.parametrize("sas_alpha", ["row", "held"])
+def test_cli_export_loads_in_jsbsim_without_warning(tmp_path, capfd, sas_alpha):
     out = tmp_path / "jsb"
-    assert main(["export", "jsbsim", "--gains", "step1", "--mach", "4", "--out", str(out)]) == 0
+    assert main(["export", "jsbsim", "--gains", "step1", "--mach", "4", "--sas-alpha", sas_alpha,
+                 "--out", str(out)]) == 0
     for rel in ("aircraft/nal-spaceplane/nal-spaceplane.xml", "scripts/nal-spaceplane_mach4.xml",
                 "engine/spaceplane_zero_thrust.xml"):
         assert (out / rel).is_file(), rel
     capfd.readouterr()
-    ex = build_export(load_vehicle(), 4.0, gains="step1")
+    ex = build_export(load_vehicle(), 4.0, gains="step1", sas_alpha=sas_alpha)
     flight = J.start(J.load(ex, out))
     assert flight.warnings() == []
     fdm = jsbsim.FGFDMExec(str(out), None)

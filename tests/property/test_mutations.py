@@ -174,7 +174,7 @@ COMMANDS = {
     "report": {"--seed": ["-1", "x", "nan"], "--out": [""]},
     "vehicles": {"--export": ["x", "[/]", ""]},
     "export jsbsim": {"--mach": NUMBERS, "--gains": ["none", "x"], "--config": ["x", "[/]"],
-                      "--out": ["", "/sys/spaceplane-x"]},
+                      "--sas-alpha": ["held", "row", "x", ""], "--out": ["", "/sys/spaceplane-x"]},
 }
 
 

@@ -5,6 +5,7 @@ import click
 from spaceplane.cli._common import json_option, out_option, vehicle_option
 from spaceplane.cli._envelope import echo_envelope
 from spaceplane.cli.options import Number
+from spaceplane.interop.jsbsim_export import GAIN_CHOICES, SAS_ALPHA_CHOICES
 
 
 @click.group("export")
@@ -14,17 +15,23 @@ def command():
 
 @command.command("jsbsim")
 @vehicle_option
-@click.option("--gains", type=click.Choice(["step1", "step2", "none"]), default="step1", show_default=True,
+@click.option("--gains", type=click.Choice(list(GAIN_CHOICES)), default="step1", show_default=True,
               help="Stability augmentation K1-K6 (§5 design, scheduled in Mach) in the flight control, or none.")
 @click.option("--mach", type=Number(0, 100, low_open=True), default=None, metavar="M",
               help="Reference point of the aircraft (mass, inertia, thrust) and of its script, 0 < M <= 100 "
                    "[default: the vehicle's first reference Mach number].")
+@click.option("--sas-alpha", "sas_alpha", type=click.Choice(list(SAS_ALPHA_CHOICES)), default="row",
+              show_default=True,
+              help="The pitch loop's alpha reference, delta_e = K1 (alpha - alpha_ref) + K2 q: 'row' feeds back "
+                   "alpha - alpha0(M) about each Mach row's trim (the §5 design points); 'held' holds alpha0 of "
+                   "the reference point and adds the elevator that trims C_m there (the closed-loop 6-DOF "
+                   "kernel's law, docs/jsbsim.md). Needs --gains step1 or step2.")
 @click.option("--config", default="clean", show_default=True, metavar="NAME",
               help="Derivative table: 'clean' (Table A.2) or 'canard' (Table A.3), or any the vehicle file has.")
 @out_option("", required=True,
             help="JSBSim root folder to write (aircraft/<id>/, engine/, scripts/; written atomically).")
 @json_option
-def jsbsim_command(vehicle, gains, mach, config, out_dir, as_json):
+def jsbsim_command(vehicle, gains, mach, sas_alpha, config, out_dir, as_json):
     """Write a JSBSim aircraft folder that flies the linear model's physics (docs/jsbsim.md).
 
     Body-axis aerodynamic tables over Mach with the build-up of eq (18), mass and inertia of the
@@ -36,7 +43,7 @@ def jsbsim_command(vehicle, gains, mach, config, out_dir, as_json):
     from spaceplane.vehicles import load_vehicle
 
     v = load_vehicle(vehicle)
-    ex = build_export(v, mach, gains=gains, config=config)
+    ex = build_export(v, mach, gains=gains, config=config, sas_alpha=sas_alpha)
     files = write_export(ex, out_dir)
     if as_json:
         echo_envelope(v, {"out": str(out_dir), "files": [str(f) for f in files]})

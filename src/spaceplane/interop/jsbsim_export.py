@@ -78,6 +78,8 @@ INPUT_RAD = {s: f"fcs/{s}-input-rad" for s in SURFACES}
 THRUST_INPUT = "fcs/thrust-input-N"
 THRUST_PROPERTY = "propulsion/spaceplane/thrust-lbf"
 GAIN_CHOICES = ("step1", "step2", "none")
+#: The pitch loop's alpha reference (``build_export(sas_alpha=...)``, ``export jsbsim --sas-alpha``).
+SAS_ALPHA_CHOICES = ("row", "held")
 #: The altitude the atmosphere override is looked up at (one step ahead; see _atmosphere_system).
 H_AHEAD = "spaceplane/atmosphere/h-ahead-m"
 #: The trim deflection at a held alpha (``sas_alpha="held"``).
@@ -268,8 +270,11 @@ def build_export(vehicle, mach=None, *, gains: str = "step1", config: str = "cle
     reference = condition_from_table(vehicle, mach)
     if not math.isfinite(reference.h_m):
         raise SpaceplaneError(f"vehicle {vehicle.id!r}: the reference point at Mach {mach:g} has no altitude")
-    if sas_alpha not in ("row", "held"):
-        raise SpaceplaneError(f"sas_alpha must be 'row' or 'held', not {sas_alpha!r}")
+    if sas_alpha not in SAS_ALPHA_CHOICES:
+        raise SpaceplaneError(f"--sas-alpha must be one of {', '.join(SAS_ALPHA_CHOICES)}, not {sas_alpha!r}")
+    if sas_alpha == "held" and gains == "none":
+        raise SpaceplaneError("--sas-alpha held sets the pitch loop's alpha reference: it needs --gains step1 or "
+                              "step2, not none")
     if mach_dependence not in ("interpolated", "frozen"):
         raise SpaceplaneError(f"mach_dependence must be 'interpolated' or 'frozen', not {mach_dependence!r}")
     machs = np.array([float(m) for m in table.mach if lo - 1e-12 <= m <= hi + 1e-12])
