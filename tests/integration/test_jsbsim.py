@@ -28,6 +28,7 @@ Mach 4. What remains, and why (measured):
 """
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -51,12 +52,18 @@ def _flight(tmp_path, vehicle_id, mach, gains="none"):
     return J.start(J.load(ex, tmp_path / vehicle_id))
 
 
+def _roots(modeset, modes) -> dict:
+    return {m: np.asarray(getattr(modeset, m).eigenvalues) for m in modes}
+
+
 def _root_errors(theirs, ours, modes):
-    """Largest relative root difference per mode, roots paired in sorted order within a mode."""
+    """Largest relative root difference per mode (ModeSets or mode -> roots), roots paired in sorted
+    order within a mode."""
+    theirs = theirs if isinstance(theirs, dict) else _roots(theirs, modes)
+    ours = ours if isinstance(ours, dict) else _roots(ours, modes)
     out = {}
     for m in modes:
-        a = np.sort_complex(np.asarray(getattr(theirs, m).eigenvalues))
-        b = np.sort_complex(np.asarray(getattr(ours, m).eigenvalues))
+        a, b = np.sort_complex(theirs[m]), np.sort_complex(ours[m])
         out[m] = float(np.max(np.abs(a - b) / np.abs(b)))
     return out
 
@@ -66,13 +73,26 @@ def _relative_root_errors(flight, vehicle_id, mach, modes=LATERAL_AND_SHORT):
     return _root_errors(mode_sets([J.linearise(flight).paper])[0], ours, modes)
 
 
+#: ``spaceplane modes`` options giving the export's physics: a non-rotating sphere with mu/r^2, and
+#: gravity by direction cosines (JSBSim's only kind; the NAL file's default is eq 17 as printed).
+FULL_MATCHED = {"states": "full", "earth": "spherical", "gravity": "exact"}
+
+
 def _modes_states_full(mach):
-    """``spaceplane modes --states full --earth spherical --gravity exact --mach M``: the export's
-    physics (non-rotating sphere, mu/r^2; gravity by direction cosines, JSBSim's only kind)."""
-    return analyse_modes(load_vehicle("nal-spaceplane"), [mach], states="full", earth="spherical", gravity="exact")[0]
+    """The library call of ``spaceplane modes --states full --earth spherical --gravity exact``."""
+    return analyse_modes(load_vehicle("nal-spaceplane"), [mach], **FULL_MATCHED)[0]
 
 
-@pytest.mark.parametrize("sas_alpha", ["row", "held"])
+def _cli_roots(args, capsys) -> dict:
+    """Roots per mode printed by ``spaceplane modes ... --json`` (one point)."""
+    capsys.readouterr()
+    assert main(["modes", *args, "--json"]) == 0
+    point = json.loads(capsys.readouterr().out)["points"]
+    assert len(point) == 1
+    return {m: np.array([complex(re, im) for re, im in v["eigenvalues"]]) for m, v in point[0]["modes"].items()
+            if "eigenvalues" in v}
+
+
 def test_cli_export_loads_in_jsbsim_without_warning(tmp_path, capfd, sas_alpha):
     out = tmp_path / "jsb"
     assert main(["export", "jsbsim", "--gains", "step1", "--mach", "4", "--sas-alpha", sas_alpha,
@@ -148,16 +168,18 @@ LATERAL_SHORT_PERIOD = ("short_period", "dutch_roll", "roll", "spiral")
 
 
 @pytest.mark.parametrize("mach_dependence", ["frozen", "interpolated"])
-def test_nal_mach4_roots_within_1_percent_of_modes_states_full(tmp_path, mach_dependence):
-    """JSBSim's 9 states (Vt, Alpha, Theta, Q, Beta, Phi, P, R, Alt) against ``modes --states full``'s
-    (alpha, beta, u, p, q, r, theta, Phi, h). Measured: short period 0.39 % (frozen tables, the
-    linear model's) and 0.35 % (the export's default Mach tables), dutch roll 6e-7, roll 2e-6,
-    spiral 5e-4."""
+def test_nal_mach4_roots_within_1_percent_of_modes_states_full(tmp_path, capsys, mach_dependence):
+    """JSBSim's 9 states (Vt, Alpha, Theta, Q, Beta, Phi, P, R, Alt) against those of ``spaceplane
+    modes --states full --earth spherical --gravity exact --mach 4`` (alpha, beta, u, p, q, r, theta,
+    Phi, h), as the command prints them. Measured: short period 0.39 % (frozen tables, the linear
+    model's) and 0.35 % (the export's default Mach tables), dutch roll 6e-7, roll 2e-6, spiral 5e-4."""
     ex = build_export(load_vehicle(), 4.0, gains="none", mach_dependence=mach_dependence)
     write_export(ex, tmp_path / "jsb")
     lin = J.linearise(J.start(J.load(ex, tmp_path / "jsb")))
     assert lin.full.state_names == FULL_STATES
-    errors = _root_errors(mode_sets([lin.full])[0], _modes_states_full(4.0), LATERAL_SHORT_PERIOD)
+    ours = _cli_roots(["--mach", "4", *[f"--{k}={v}" for k, v in FULL_MATCHED.items()]], capsys)
+    assert "height" in ours  # the altitude is a state
+    errors = _root_errors(mode_sets([lin.full])[0], ours, LATERAL_SHORT_PERIOD)
     assert max(errors.values()) < 0.01, errors
 
 
