@@ -417,6 +417,15 @@ def linearise(flight: Flight) -> JSBSimLinearisation:
     Returns
     -------
     JSBSimLinearisation
+
+    Notes
+    -----
+    Three properties of FGLinearization (JSBSim 1.3.3) that its model has and its flight has not
+    (docs/jsbsim.md, measured at the NAL's Mach 4 point): alpha-dot is that of the model run
+    before, so the 1/(1 - k) of eq (16)'s solved alpha-dot is missing from the alpha row, and
+    the altitude column of the alpha row is missing altogether (its state-space ``run`` stops after
+    one frame when only Alt moved); and theta-dot, Phi-dot are Euler-angle rates relative to the
+    Earth, without the local horizon's turning at V/r.
     """
     js = _require()
     drift = _drift(flight.fdm)
