@@ -27,6 +27,7 @@ _LAZY = {
     "FlightConditions": "spaceplane.conditions",
     "get_atmosphere": "spaceplane.environment.atmosphere",
     "SpaceplaneError": "spaceplane.errors",
+    "InputFileError": "spaceplane.errors",
     "VehicleFileError": "spaceplane.errors",
     "TrajectoryError": "spaceplane.errors",
     "DataRangeError": "spaceplane.errors",

@@ -24,8 +24,18 @@ class SpaceplaneError(Exception):
     """Base class of every error caused by the user's input."""
 
 
-class VehicleFileError(SpaceplaneError, ValueError):
-    """A vehicle (or other TOML input) file is malformed.
+class InputFileError(SpaceplaneError, ValueError):
+    """An input file (TOML: a turbulence table, handling-quality limits, a region, a gain file...) is
+    unreadable or malformed.
+
+    Raised by the strict reader :mod:`spaceplane.io.toml`; the files with a class of their own raise
+    a subclass (:class:`VehicleFileError`, :class:`CampaignFileError`). The message names the file,
+    the key path and the problem, e.g. ``region.toml: roll.time_constant_max_s: must not be negative, got -1``.
+    """
+
+
+class VehicleFileError(InputFileError):
+    """A vehicle file is malformed.
 
     The message names the file, the key path and the problem, e.g.
     ``vehicle.toml: aerodynamics.polar.mach: values must be strictly increasing``.
@@ -67,7 +77,7 @@ class TrajectoryError(SpaceplaneError, RuntimeError):
         self.shortfall_rate_N_per_s = shortfall_rate_N_per_s
 
 
-class CampaignFileError(SpaceplaneError, ValueError):
+class CampaignFileError(InputFileError):
     """A Monte Carlo campaign file is malformed, or an output folder holds a different campaign.
 
     The message names the file, the key path and the problem, like :class:`VehicleFileError`, e.g.

@@ -441,3 +441,19 @@ def test_a_span_of_30000_km_is_refused_at_read_time(tmp_path, nal_toml_text, cap
     path = _mutated(tmp_path, nal_toml_text, "span.toml", text)
     code, _, err = run(["design", "--vehicle", path], capsys)
     assert_one_line_error(code, err, "span.toml", "geometry.span_m", "<= 10000")
+
+
+@pytest.mark.parametrize("command, text, fragment", [
+    (["design", "--step", "2", "--region"], "[short_period]\nre_max = 'a'\n", "short_period.re_max: expected a number"),
+    (["design", "--step", "2", "--region"], "[short_period\n", "invalid TOML"),
+    (["margins", "--draws", "0", "--gains"], "schema_version = 1\n[gains]\nmach = [2.0, 1.0]\n",
+     "gains.mach: values must be strictly increasing"),
+    (["montecarlo", "--runs", "1", "--campaign"], "[campaign]\nruns = 'ten'\n", "campaign.runs: expected an integer"),
+])
+def test_broken_non_vehicle_files_are_one_line_input_file_errors(tmp_path, capsys, command, text, fragment):
+    """A region, gain or campaign file that is broken: one ``error:`` line naming that file and key, exit 2."""
+    f = tmp_path / "input.toml"
+    f.write_text(text)
+    code, out, err = run([*command, str(f)], capsys)
+    assert_one_line_error(code, err, "input.toml", fragment)
+    assert out == ""

@@ -7,7 +7,7 @@ import pytest
 
 from spaceplane.control.regions import (ModeRegion, RegionError, get_region, load_handling_qualities, load_region,
                                         mil_region, rate_modes)
-from spaceplane.errors import SpaceplaneError, VehicleFileError
+from spaceplane.errors import InputFileError, SpaceplaneError, VehicleFileError
 
 
 def test_paper_preset_values():
@@ -63,9 +63,10 @@ def test_user_region_file(tmp_path):
 def test_malformed_region_file(tmp_path, text, key):
     f = tmp_path / "bad.toml"
     f.write_text(text)
-    with pytest.raises(VehicleFileError) as e:
+    with pytest.raises(InputFileError) as e:
         load_region(f)
     assert key in str(e.value) and "\n" not in str(e.value)
+    assert not isinstance(e.value, VehicleFileError)  # a region file is not a vehicle file
 
 
 def test_two_root_constraints_smooth_across_splitting():

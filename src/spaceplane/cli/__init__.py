@@ -211,9 +211,9 @@ def main(argv=None, *, _exiting: bool = False) -> int:
             if isinstance(exc, click.ClickException):
                 return _error(caught.folded(exc.format_message())) if exc.exit_code in (1, 2) else exc.exit_code
             if isinstance(exc, SpaceplaneError):
-                from spaceplane.errors import CampaignFileError, VehicleFileError
+                from spaceplane.errors import InputFileError
 
-                message = str(exc) if isinstance(exc, (VehicleFileError, CampaignFileError)) \
+                message = str(exc) if isinstance(exc, InputFileError) \
                     else _with_options(str(exc), argv)
                 return _error(caught.folded(message))
             raise

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spaceplane.errors import VehicleFileError
+from spaceplane.errors import InputFileError
 from spaceplane.io.toml import Table, load_toml
 
 GAIN_NAMES = ("K1", "K2", "K3", "K4", "K5", "K6")
@@ -45,8 +45,8 @@ def load_gain_schedule(path, vehicle, *, reference: str = "table", config: str =
 
     Raises
     ------
-    VehicleFileError
-        One line ``FILE: key: problem``.
+    InputFileError
+        One line ``FILE: key: problem`` (a gain file is not a vehicle file).
     """
     from spaceplane.control.schedule import GainSchedule, linear_set
 
@@ -63,7 +63,7 @@ def load_gain_schedule(path, vehicle, *, reference: str = "table", config: str =
     root.finish()
     ls = linear_set(vehicle, mach, config=config, reference=reference)
     if not np.all(np.isfinite(ls.A_lon)):
-        raise VehicleFileError(f"{path.name}: gains.mach: outside the vehicle's data")
+        raise InputFileError(f"{path.name}: gains.mach: outside the vehicle's data")
     return GainSchedule(mach=mach, K_longitudinal=np.column_stack([K["K1"], K["K2"]]),
                         K_lateral=np.column_stack([K["K3"], K["K4"], K["K5"], K["K6"]]),
                         A_longitudinal=ls.A_lon, b_elevator=ls.B_lon[:, :, 0], B_longitudinal=ls.B_lon,

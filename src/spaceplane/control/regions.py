@@ -440,7 +440,7 @@ def load_region(path) -> Region:
 
     Raises
     ------
-    VehicleFileError
+    InputFileError
         Malformed file (one line naming the file and key).
     """
     from spaceplane.io.toml import Table, load_toml

@@ -1,7 +1,9 @@
 """A strict reader for TOML input files: typed lookups whose errors name the file and key path.
 
-Used by the vehicle loader and by every other TOML input (regions, campaigns). All problems raise
-:class:`~spaceplane.errors.VehicleFileError` with one line ``FILE: KEY.PATH: problem``.
+Used by the vehicle loader and by every other TOML input (turbulence and handling-quality tables,
+regions, gain files, campaigns). All problems raise :class:`~spaceplane.errors.InputFileError`, or the
+subclass the caller names (``error=VehicleFileError`` for a vehicle file), with one line
+``FILE: KEY.PATH: problem``.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spaceplane.errors import VehicleFileError, one_line
+from spaceplane.errors import InputFileError, one_line
 
 _MISSING = object()
 #: No number of an input file (SI units) is larger in magnitude: products and powers of such
@@ -29,7 +31,7 @@ MIN_POSITIVE = 1e-30
 MAX_INPUT_BYTES = 4 * 1024 * 1024
 
 
-def read_bytes_limited(path, error=VehicleFileError, *, limit: int = MAX_INPUT_BYTES, what: str = "file") -> bytes:
+def read_bytes_limited(path, error=InputFileError, *, limit: int = MAX_INPUT_BYTES, what: str = "file") -> bytes:
     """The bytes of a regular file of at most ``limit`` bytes, or ``error`` with one line saying why not.
 
     A FIFO, a device or a socket is refused before it is opened (reading one would block or never
@@ -77,7 +79,7 @@ def read_bytes_limited(path, error=VehicleFileError, *, limit: int = MAX_INPUT_B
     return raw
 
 
-def read_utf8(path, error=VehicleFileError) -> str:
+def read_utf8(path, error=InputFileError) -> str:
     """The text of an input file, or ``error`` with one line saying why it cannot be read.
 
     Parameters
@@ -90,7 +92,7 @@ def read_utf8(path, error=VehicleFileError) -> str:
     return decode_utf8(read_bytes_limited(path, error), path, error)
 
 
-def decode_utf8(raw: bytes, path, error=VehicleFileError) -> str:
+def decode_utf8(raw: bytes, path, error=InputFileError) -> str:
     """``raw`` as UTF-8 text, or ``error`` naming ``path`` and the first bad byte.
 
     Parameters
@@ -108,7 +110,7 @@ def decode_utf8(raw: bytes, path, error=VehicleFileError) -> str:
         raise error(f"{Path(path)}: not UTF-8 text (byte {exc.start})") from None
 
 
-def parse_toml(text: str, file, error=VehicleFileError) -> dict:
+def parse_toml(text: str, file, error=InputFileError) -> dict:
     """Parse TOML text safely (``tomllib``: data only, nothing executed), every failure one line.
 
     Besides syntax errors, tomllib raises ``ValueError`` for an integer of more than 4 300 digits and
@@ -134,15 +136,17 @@ def parse_toml(text: str, file, error=VehicleFileError) -> dict:
         raise error(f"{file}: invalid TOML: arrays or tables nested too deeply") from None
 
 
-def load_toml(path) -> dict:
+def load_toml(path, error=InputFileError) -> dict:
     """Parse a TOML file safely (``tomllib``: data only, nothing executed).
 
     Parameters
     ----------
     path : path-like
         The file.
+    error : type
+        Exception class raised (:class:`~spaceplane.errors.InputFileError` or a subclass).
     """
-    return parse_toml(read_utf8(path), Path(path))
+    return parse_toml(read_utf8(path, error), Path(path), error)
 
 
 class Table:
@@ -156,12 +160,16 @@ class Table:
         File name used in error messages.
     path : str
         Dotted key path of this table ('' for the root).
+    error : type
+        Exception class of its errors (:class:`~spaceplane.errors.InputFileError` or a subclass such
+        as :class:`~spaceplane.errors.VehicleFileError`); its sub-tables raise the same.
     """
 
-    def __init__(self, data, file: str, path: str = ""):
+    def __init__(self, data, file: str, path: str = "", *, error=InputFileError):
         self._data = data
         self._file = file
         self._path = path
+        self._error = error
         self._known: set[str] = set()
 
     # -- errors ---------------------------------------------------------------------------------
@@ -178,7 +186,7 @@ class Table:
         key = one_line(key)
         return f"{self._path}.{key}" if self._path else key
 
-    def error(self, key: str | None, problem: str) -> VehicleFileError:
+    def error(self, key: str | None, problem: str) -> InputFileError:
         """The one-line error ``FILE: KEY.PATH: problem`` (to raise).
 
         Parameters
@@ -188,7 +196,7 @@ class Table:
         problem : str
             What is wrong.
         """
-        return VehicleFileError(f"{self._file}: {self.key_path(key)}: {problem}")
+        return self._error(f"{self._file}: {self.key_path(key)}: {problem}")
 
     # -- lookups --------------------------------------------------------------------------------
     def has(self, key: str) -> bool:
@@ -229,7 +237,7 @@ class Table:
             return None
         if not isinstance(value, dict):
             raise self.error(key, f"expected a table, got {_type_name(value)}")
-        return Table(value, self._file, self.key_path(key))
+        return Table(value, self._file, self.key_path(key), error=self._error)
 
     def subtables(self) -> dict[str, Table]:
         """Every key of this table, each of which must itself be a table."""

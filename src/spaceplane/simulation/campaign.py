@@ -57,7 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spaceplane.errors import CampaignFileError, VehicleFileError
+from spaceplane.errors import CampaignFileError, InputFileError
 from spaceplane.simulation.ascent import DEFAULT_DT_S
 from spaceplane.simulation.seeds import run_seed  # noqa: F401  (part of this module's API)
 from spaceplane.io.toml import Table, parse_toml, read_utf8
@@ -257,7 +257,7 @@ def campaign_from_text(text: str, *, file: str = "<campaign>", base=None) -> Cam
     data = parse_toml(text, name, CampaignFileError)
     try:
         return _parse(data, name, text, file, base)
-    except VehicleFileError as exc:  # the strict reader's one-line errors, as campaign-file errors
+    except InputFileError as exc:  # the strict reader's one-line errors, as campaign-file errors
         raise CampaignFileError(str(exc)) from None
 
 

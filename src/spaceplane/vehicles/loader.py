@@ -83,8 +83,8 @@ def load_vehicle(name_or_path="nal-spaceplane") -> Vehicle:
         Embedded name (``"nal-spaceplane"``, ``"navion"``, ...) or a TOML file path.
     """
     path = resolve_vehicle_path(name_or_path)
-    raw = read_bytes_limited(path)  # once: the hash is of the bytes parsed
-    data = parse_toml(decode_utf8(raw, path), path)
+    raw = read_bytes_limited(path, VehicleFileError)  # once: the hash is of the bytes parsed
+    data = parse_toml(decode_utf8(raw, path, VehicleFileError), path, VehicleFileError)
     digest = hashlib.sha256(raw).hexdigest()
     return vehicle_from_dict(data, file=path.name, path=path, sha256=digest)
 
@@ -103,7 +103,7 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     sha256 : str
         Hash of the file, for provenance.
     """
-    root = Table(data, file)
+    root = Table(data, file, error=VehicleFileError)
     version = root.integer("schema_version")
     if version != SCHEMA_VERSION:
         raise root.error("schema_version", f"unsupported version {version}; this program reads {SCHEMA_VERSION}")
