@@ -138,3 +138,58 @@ def test_prepare_flies_the_given_ascent(nal, setup):
     assert s["h_m"] == pytest.approx(ascent80.point_at_mach(7.1).h_m, rel=1e-3)
     assert abs(s["h_m"] - ascent80.point_at_mach(7.1).h_m) < 0.2 * abs(
         ascent80.point_at_mach(7.1).h_m - fly_ascent(nal).point_at_mach(7.1).h_m)
+
+
+def test_build_plant_passes_gravity_and_the_reference_to_every_linearisation(nal, monkeypatch):
+    """``build_plant(gravity=...)`` reaches the gain design (its linear set) and the linearisation of
+    the turbulence columns, each with the one FlightConditions object built by the caller.
+
+    The longitudinal plant itself is the same for both gravity models (closed form: at the
+    wings-level reference dg_x/dtheta = -cos(theta0) in both, Phi is a lateral state), so the option
+    is seen where the models differ: the side-force Phi column of the design's lateral matrix,
+    exact = cos(theta0) x paper (eq 17 as printed vs the flat-earth components), and the lateral gains.
+    """
+    import spaceplane.control.schedule as schedule_module
+    import spaceplane.dynamics.eom as eom
+    import spaceplane.simulation.ascent as ascent_module
+    from spaceplane.conditions import resolve_conditions
+    from spaceplane.simulation.ascent import build_plant
+
+    real_design, real_parameters = schedule_module.design_schedule, eom.vehicle_parameters
+    seen = {"design": [], "parameters": []}
+
+    def design(*args, **kw):
+        seen["design"].append((kw, real_design(*args, **kw)))
+        return seen["design"][-1][1]
+
+    def parameters(*args, **kw):
+        seen["parameters"].append(real_parameters(*args, **kw))
+        return seen["parameters"][-1]
+
+    # patched where each name is looked up, whether imported at module top or inside a function
+    for module in (schedule_module, ascent_module):
+        monkeypatch.setattr(module, "design_schedule", design, raising=False)
+    for module in (eom, schedule_module, ascent_module):
+        monkeypatch.setattr(module, "vehicle_parameters", parameters, raising=False)
+
+    machs = [2.0, 7.1]
+    ref = resolve_conditions(nal, "table")
+    plants, schedules = {}, {}
+    for gravity in ("paper", "exact"):
+        seen["design"].clear()
+        seen["parameters"].clear()
+        plants[gravity] = build_plant(nal, machs, reference=ref, gravity=gravity)
+        (kw, schedules[gravity]), = seen["design"]
+        assert kw["gravity"] == gravity and kw["reference"] is ref
+        # the design's linear set and build_plant's own (turbulence columns): both with this gravity
+        assert [p.gravity for p in seen["parameters"]] == [gravity, gravity]
+    theta0 = np.array([fc.theta_rad for fc in ref.at(machs)])
+    paper, exact = schedules["paper"].A_lateral, schedules["exact"].A_lateral
+    assert np.all(np.abs(np.cos(theta0) - 1) > 1e-3)  # where the two models differ
+    np.testing.assert_allclose(exact[:, 0, 3], np.cos(theta0) * paper[:, 0, 3], rtol=1e-12)
+    rest = np.ones(paper.shape, dtype=bool)
+    rest[:, 0, 3] = False
+    np.testing.assert_allclose(exact[rest], paper[rest], rtol=1e-13, atol=0)
+    assert not np.allclose(schedules["exact"].K_lateral, schedules["paper"].K_lateral, rtol=1e-6)
+    for name in ("A", "b", "c", "K"):
+        np.testing.assert_allclose(getattr(plants["exact"], name), getattr(plants["paper"], name), rtol=1e-13, atol=0)

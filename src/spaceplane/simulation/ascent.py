@@ -119,15 +119,19 @@ def build_plant(vehicle, machs=None, *, gains=None, schedule=None, reference=Non
     gains : ndarray (n, 2), optional
         (K1, K2) per design point, overriding the schedule's.
     schedule : GainSchedule, optional
-        Default: a new step-1 design (:func:`spaceplane.control.schedule.design_schedule`, §5.1).
+        Default: a new step-1 design (:func:`spaceplane.control.schedule.design_schedule`, §5.1) with
+        this ``reference`` and ``gravity``. A given schedule brings its own A and b (linearised at its
+        own reference points); ``reference`` and ``gravity`` then set the turbulence columns c only.
     reference : {"table", "trajectory"} or FlightConditions, optional
-        Reference points of the linear models (default :func:`spaceplane.conditions.default_source`).
+        Reference points of the linear models (default :func:`spaceplane.conditions.default_source`),
+        resolved once here and passed on as the one object to the design and the linearisation.
     ascent : AscentResult, optional
         Reused with ``reference="trajectory"``.
     gravity : {"paper", "exact"}, optional
-        Side-force gravity of the linearisation.
+        Side-force gravity of every linearisation here (the design's and the turbulence columns').
         Default: the vehicle file's ``gravity_components``, as every analysis (``"paper"`` for the NAL
-        Spaceplane).
+        Spaceplane). The longitudinal plant is the same for both at a wings-level reference (eq 17:
+        only the side force's Phi column differs, by cos(theta0)); the lateral gains differ.
     config : str
         Derivative table.
     """
