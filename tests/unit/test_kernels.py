@@ -29,6 +29,27 @@ def test_the_three_users_call_the_one_implementation(user, names):
         assert getattr(module, name) is getattr(pointmass, name)
 
 
+def test_the_linear_analyses_polar_calls_the_one_implementation(nal):
+    # Polar (aerodynamics/polar.py: the values and slopes the linearisations, qcontrol and the
+    # verification read) evaluates through kernels.pointmass.polar_batch, whose compiled body is the
+    # one polar; its NumPy copy (Mach interpolation + Horner) is gone.
+    import spaceplane.aerodynamics.polar as polar_module
+
+    assert polar_module.polar_batch is pointmass.polar_batch
+    assert "polar" in pointmass.polar_batch.py_func.__code__.co_names
+    assert "polar_batch" in polar_module.Polar._evaluate.__code__.co_names
+    assert not any(hasattr(polar_module, name) for name in ("_horner_rows", "_derivative_rows"))
+    assert not hasattr(polar_module.Polar, "_coefficient_arrays")
+    # same numbers as the compiled scalar function the kernels inline, values and complex-step slopes
+    table, h = pointmass.polar_table(nal.polar), 1e-30
+    for mach, alpha_deg in ((1.33, 1.5), (4.0, 3.2), (7.3, 5.0), (12.0, 6.1)):
+        cd, cl = pointmass.polar(table, mach, alpha_deg)
+        assert (nal.polar.drag_coefficient(alpha_deg, mach), nal.polar.lift_coefficient(alpha_deg, mach)) == (cd, cl)
+        dcd, dcl = pointmass.polar(table, mach, complex(alpha_deg, h))
+        assert nal.polar.lift_slope_per_rad(alpha_deg, mach) == pytest.approx(dcl.imag / h * (180 / math.pi), rel=1e-15)
+        assert nal.polar.drag_slope_per_rad(alpha_deg, mach) == pytest.approx(dcd.imag / h * (180 / math.pi), rel=1e-15)
+
+
 def test_no_other_copy_of_the_equations():
     # The former copies are gone: no scalar point-mass right-hand side outside kernels/.
     import spaceplane.propulsion as propulsion

@@ -9,18 +9,27 @@ Above the last point a :class:`~spaceplane.errors.DataRangeError` is raised.
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from spaceplane.errors import DataRangeError
+from spaceplane.kernels.pointmass import interpolated_row, polar_batch, polar_table
+
+#: Complex step in alpha [deg] for the slopes: the polynomials are analytic, so the imaginary part
+#: is the derivative to rounding, whatever the step.
+_ALPHA_STEP_DEG = 1e-30
 
 
 @dataclass(frozen=True)
 class Polar:
     """Lift and drag polynomials in alpha (degrees), tabulated against Mach.
+
+    Every evaluation goes through the one compiled Table 1 function,
+    :func:`spaceplane.kernels.pointmass.polar` (via its vectorised form
+    :func:`~spaceplane.kernels.pointmass.polar_batch`), which the ascent, the Q loop and the
+    simulation call too; this class adds the range check and NumPy broadcasting.
 
     Parameters
     ----------
@@ -41,17 +50,17 @@ class Polar:
     source: str = ""
 
     def __post_init__(self):
-        # Plain-Python copies for the scalar kernel used inside the trajectory integrator.
-        object.__setattr__(self, "_mach_list", [float(m) for m in self.mach])
-        object.__setattr__(self, "_cd_rows", [[float(c) for c in r] for r in self.cd_poly])
-        object.__setattr__(self, "_cl_rows", [[float(c) for c in r] for r in self.cl_poly])
+        # The plain arrays the compiled functions take (drag factor applied), built once.
+        object.__setattr__(self, "_table", polar_table(self))
 
     # ------------------------------------------------------------------ coefficient interpolation
-    def _check(self, mach: float):
-        if not (mach <= self._mach_list[-1] * (1 + 1e-12)) or math.isnan(mach):
+    def _check(self, mach):
+        m = np.atleast_1d(np.asarray(mach, dtype=float))
+        bad = ~(m <= float(self.mach[-1]) * (1 + 1e-12))  # NaN included
+        if np.any(bad):
             raise DataRangeError(
-                f"Mach {mach:g} is above the lift/drag polar ({self.source or 'no source'}), "
-                f"which ends at Mach {self._mach_list[-1]:g}")
+                f"Mach {float(m[bad][0]):g} is above the lift/drag polar ({self.source or 'no source'}), "
+                f"which ends at Mach {float(self.mach[-1]):g}")
 
     def coefficients(self, mach: float, *, clamp: bool = False) -> tuple[list[float], list[float]]:
         """The drag and lift polynomial coefficients at one Mach number (drag factor applied).
@@ -72,31 +81,25 @@ class Polar:
         mach = float(mach)
         if not clamp:
             self._check(mach)
-        grid = self._mach_list
-        if mach <= grid[0]:
-            w, i = 0.0, 0
-        elif mach >= grid[-1]:
-            w, i = 1.0, len(grid) - 2
-        else:
-            i = bisect.bisect_right(grid, mach) - 1
-            w = (mach - grid[i]) / (grid[i + 1] - grid[i])
-        if len(grid) == 1:
-            cd0, cl0 = self._cd_rows[0], self._cl_rows[0]
-            return [self.drag_factor * c for c in cd0], list(cl0)
-        a, b = self._cd_rows[i], self._cd_rows[i + 1]
-        cd = [self.drag_factor * (x + w * (y - x)) for x, y in zip(a, b)]
-        a, b = self._cl_rows[i], self._cl_rows[i + 1]
-        cl = [x + w * (y - x) for x, y in zip(a, b)]
-        return cd, cl
+        table = self._table
+        cd, cl = np.empty(table.cd.shape[1]), np.empty(table.cl.shape[1])
+        interpolated_row(table.mach, table.cd, mach, cd)
+        interpolated_row(table.mach, table.cl, mach, cl)
+        return cd.tolist(), cl.tolist()
 
     # ------------------------------------------------------------------ vectorised evaluation
-    def _coefficient_arrays(self, mach):
-        m = np.asarray(mach, dtype=float)
-        if np.any(~(m <= self.mach[-1] * (1 + 1e-12))):
-            self._check(float(np.atleast_1d(m)[~(np.atleast_1d(m) <= self.mach[-1] * (1 + 1e-12))][0]))
-        cd = np.stack([np.interp(m, self.mach, self.cd_poly[:, j]) for j in range(self.cd_poly.shape[1])], -1)
-        cl = np.stack([np.interp(m, self.mach, self.cl_poly[:, j]) for j in range(self.cl_poly.shape[1])], -1)
-        return self.drag_factor * cd, cl
+    def _evaluate(self, alpha_deg, mach, *, slope: bool = False):
+        """(CD, CL), or with ``slope`` (dCD/dalpha, dCL/dalpha) [1/rad], broadcast over the arguments."""
+        alpha, m = np.broadcast_arrays(np.asarray(alpha_deg, dtype=float), np.asarray(mach, dtype=float))
+        self._check(m)
+        a = np.ascontiguousarray(alpha).ravel()
+        if slope:
+            a = a + 1j * _ALPHA_STEP_DEG
+        cd, cl = np.empty_like(a), np.empty_like(a)
+        polar_batch(self._table, np.ascontiguousarray(m).ravel(), a, cd, cl)
+        if slope:
+            cd, cl = (x.imag * (180.0 / math.pi / _ALPHA_STEP_DEG) for x in (cd, cl))
+        return tuple(float(x[0]) if alpha.ndim == 0 else x.reshape(alpha.shape) for x in (cd, cl))
 
     def drag_coefficient(self, alpha_deg, mach):
         """CD(alpha, M) including the drag factor; broadcasts over arrays.
@@ -108,8 +111,7 @@ class Polar:
         mach : float or array_like
             Mach number.
         """
-        cd, _ = self._coefficient_arrays(np.broadcast_arrays(alpha_deg, mach)[1])
-        return _horner_rows(cd, np.asarray(alpha_deg, dtype=float))
+        return self._evaluate(alpha_deg, mach)[0]
 
     def lift_coefficient(self, alpha_deg, mach):
         """CL(alpha, M); broadcasts over arrays.
@@ -121,11 +123,10 @@ class Polar:
         mach : float or array_like
             Mach number.
         """
-        _, cl = self._coefficient_arrays(np.broadcast_arrays(alpha_deg, mach)[1])
-        return _horner_rows(cl, np.asarray(alpha_deg, dtype=float))
+        return self._evaluate(alpha_deg, mach)[1]
 
     def lift_slope_per_rad(self, alpha_deg, mach):
-        """dCL/dalpha [1/rad].
+        """dCL/dalpha [1/rad] (complex step through the compiled polar: exact to rounding).
 
         Parameters
         ----------
@@ -134,11 +135,10 @@ class Polar:
         mach : float or array_like
             Mach number.
         """
-        _, cl = self._coefficient_arrays(np.broadcast_arrays(alpha_deg, mach)[1])
-        return _horner_rows(_derivative_rows(cl), np.asarray(alpha_deg, dtype=float)) * (180.0 / math.pi)
+        return self._evaluate(alpha_deg, mach, slope=True)[1]
 
     def drag_slope_per_rad(self, alpha_deg, mach):
-        """dCD/dalpha [1/rad], drag factor included.
+        """dCD/dalpha [1/rad], drag factor included (complex step through the compiled polar).
 
         Parameters
         ----------
@@ -147,19 +147,4 @@ class Polar:
         mach : float or array_like
             Mach number.
         """
-        cd, _ = self._coefficient_arrays(np.broadcast_arrays(alpha_deg, mach)[1])
-        return _horner_rows(_derivative_rows(cd), np.asarray(alpha_deg, dtype=float)) * (180.0 / math.pi)
-
-
-def _derivative_rows(coef):
-    k = coef.shape[-1]
-    if k == 1:
-        return np.zeros_like(coef)
-    return coef[..., 1:] * np.arange(1, k)
-
-
-def _horner_rows(coef, x):
-    out = np.zeros(np.broadcast_shapes(coef.shape[:-1], np.shape(x)))
-    for j in range(coef.shape[-1] - 1, -1, -1):
-        out = out * x + coef[..., j]
-    return float(out) if out.ndim == 0 else out
+        return self._evaluate(alpha_deg, mach, slope=True)[0]

@@ -9,7 +9,9 @@ the Q-loop model's Jacobian (:mod:`spaceplane.control.qcontrol`) and the turbule
   alpha_turb, eq 42: the caller passes the coefficients at whatever angle it flies);
 * :func:`dynamic_pressure_rate`: eq (3) with the erratum applied, Q' = -(V/h_s) Q sin nu + rho V V';
 * :func:`polar`: Table 1's CL and CD polynomials in alpha [deg], interpolated linearly in Mach
-  (held constant outside the grid) and evaluated by Horner's rule;
+  (held constant outside the grid) and evaluated by Horner's rule (:func:`polar_batch`, its
+  vectorised form, is what :class:`~spaceplane.aerodynamics.polar.Polar` evaluates for the linear
+  analyses);
 * :func:`ramped_thrust`: eq (14);
 * :func:`separable_rational`: eqs (12), (13) (maximum thrust, specific impulse);
 * :func:`flight_state`: altitude, density, Mach number and scale height of flight at (V, Q);
@@ -150,6 +152,52 @@ def polar(table, mach, alpha_deg):
     return CD, CL
 
 
+@njit(cache=True, error_model="numpy")
+def polar_batch(table, mach, alpha_deg, cd_out, cl_out):
+    """:func:`polar` at each point ``(mach[k], alpha_deg[k])`` into ``cd_out[k]``, ``cl_out[k]``.
+
+    The vectorised form of the one Table 1 evaluation, for the linear analyses
+    (:class:`~spaceplane.aerodynamics.polar.Polar`); a complex ``alpha_deg`` (and complex outputs)
+    gives the slopes by the complex step.
+
+    Parameters
+    ----------
+    table : PolarTable
+        From :func:`polar_table`.
+    mach : ndarray (n,)
+        Mach numbers.
+    alpha_deg : ndarray (n,), float or complex
+        Angles of attack [deg].
+    cd_out, cl_out : ndarray (n,)
+        Filled with CD (drag factor included) and CL; of ``alpha_deg``'s type.
+    """
+    for k in range(mach.shape[0]):
+        cd_out[k], cl_out[k] = polar(table, mach[k], alpha_deg[k])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def interpolated_row(grid, rows, x, out):
+    """Row of the 2-D table ``rows`` interpolated at ``x`` in ``grid`` (:func:`cell`) into ``out``;
+    returns its length.
+
+    Parameters
+    ----------
+    grid : ndarray (n,)
+        Strictly increasing abscissae.
+    rows : ndarray (n, k)
+        Tabulated rows.
+    x : float
+        Where to interpolate (held constant outside the grid).
+    out : ndarray
+        At least ``k`` long.
+    """
+    i, w = cell(grid, x)
+    k = rows.shape[1]
+    for j in range(k):
+        out[j] = row_value(rows, i, w, j)
+    return k
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def drag_coefficients(table, mach, out):
     """Table 1's drag polynomial at ``mach`` (drag factor included) into ``out``; returns its length.
@@ -163,11 +211,7 @@ def drag_coefficients(table, mach, out):
     out : ndarray
         At least as long as the polynomial.
     """
-    i, w = cell(table.mach, mach)
-    k = table.cd.shape[1]
-    for j in range(k):
-        out[j] = row_value(table.cd, i, w, j)
-    return k
+    return interpolated_row(table.mach, table.cd, mach, out)
 
 
 # ---------------------------------------------------------------------------------------- thrust
