@@ -35,7 +35,7 @@ from typing import Mapping
 import numpy as np
 
 from spaceplane.errors import DataRangeError, TrajectoryError
-from spaceplane.formatting import short_repr
+from spaceplane.formatting import history_csv, short_repr
 from spaceplane.kernels.ascent import (
     DONE, EQ15_NOT_CONVERGED, EQ15_NOT_CONVEX, LEFT_ATMOSPHERE, NO_SOLUTION, TIMEOUT, AscentModel, fly, histories,
     initial_alpha)
@@ -196,8 +196,6 @@ class AscentResult:
 
     def history_csv(self) -> str:
         """The time histories as CSV text, header ``name [unit]``."""
-        from spaceplane.formatting import history_csv
-
         return history_csv(self.history, HISTORY_UNITS)
 
 

@@ -35,8 +35,9 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
+from spaceplane.aerodynamics import piston
 from spaceplane.aerodynamics.panels import PanelMesh, structured_grid, to_body_axes
-from spaceplane.aerodynamics.rotary import ReferenceGeometry
+from spaceplane.aerodynamics.rotary import ReferenceGeometry, table_column
 
 #: Panel counts of Fig. A-4 (Appendix 2, §3).
 PAPER_PANEL_SPLIT = {"fuselage": 270, "wing_right": 300, "wing_left": 300, "vtail_right": 16, "vtail_left": 16,
@@ -372,9 +373,6 @@ def calibrate_nal_geometry(vehicle, *, mach: float = CALIBRATION["mach"], params
     NalGeometry
     """
     from scipy.optimize import least_squares
-
-    from spaceplane.aerodynamics import piston
-    from spaceplane.aerodynamics.rotary import table_column
 
     p0 = params or NalGeometry()
     table = vehicle.derivative_table(config)

@@ -35,6 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from spaceplane.aerodynamics.rotary import RotaryDerivatives, integrate_local_law
+from spaceplane.errors import MeshError
 
 #: Angle of attack at which F of eq (A2-13) is computed ("only once for each Mach number").
 F_ALPHA_DEG = 5.0
@@ -177,8 +178,6 @@ def correction_factor(mesh, reference, polar, mach, *, alpha_deg: float = F_ALPH
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         F = measured / n_piston
     if not np.all(np.isfinite(F)) or np.any(np.abs(F) > F_MAX):
-        from spaceplane.errors import MeshError
-
         raise MeshError(f"{mesh.name}: piston theory gives (almost) no normal force at alpha = {alpha_deg:g} deg "
                         f"(C_N = {float(np.min(np.abs(n_piston))):.3g}; no panel faces the flow?), so the factor F "
                         "of eq (A2-13) cannot be matched")

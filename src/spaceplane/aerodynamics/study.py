@@ -16,7 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES
+from spaceplane.aerodynamics import newtonian, piston
+from spaceplane.aerodynamics.nal_geometry import NalGeometry, build_nal_mesh
+from spaceplane.aerodynamics.panels import to_body_axes
+from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES, ReferenceGeometry
 
 #: The three damping derivatives that depend mainly on the distribution of area along x and y.
 DAMPING = ("Cmq", "Clp", "Cnr")
@@ -65,8 +68,6 @@ def nal_mesh_for(vehicle, *, refine: int = 1, params=None):
     params : NalGeometry, optional
         Dimensions of the parametric geometry (default: the calibrated ones).
     """
-    from spaceplane.aerodynamics.nal_geometry import NalGeometry, build_nal_mesh
-
     p = params or NalGeometry.from_vehicle(vehicle)
     mesh, ref = build_nal_mesh(p, refine=refine)
     return mesh, ref, p
@@ -90,9 +91,6 @@ def reference_for_mesh(vehicle, mesh, moment_point=None, frame: str = "geometric
     frame : {"geometric", "body"}
         Coordinate frame of the points (geometric: x aft, z up; body: x forward, z down).
     """
-    from spaceplane.aerodynamics.panels import to_body_axes
-    from spaceplane.aerodynamics.rotary import ReferenceGeometry
-
     g = vehicle.geometry
     if moment_point is None:
         lo, hi = mesh.points.min(axis=0), mesh.points.max(axis=0)
@@ -125,8 +123,6 @@ def rotary_study(vehicle, mesh, reference, mach, alpha_deg, *, methods=("piston"
     mesh_source : str
         Where the mesh came from, for the result.
     """
-    from spaceplane.aerodynamics import newtonian, piston
-
     results = {}
     for method in methods:
         if method == "piston":
@@ -160,8 +156,6 @@ def at_reference_alpha(vehicle, mesh, reference, *, method: str = "piston"):
     method : {"piston", "newtonian"}
         Theory.
     """
-    from spaceplane.aerodynamics import newtonian, piston
-
     table = vehicle.derivative_table("clean")
     mach = np.asarray(table.mach, float)
     ref = vehicle.reference_conditions
@@ -200,8 +194,6 @@ def grid_convergence(vehicle, refinements=(1, 2, 4), params=None, names=DAMPING)
     names : sequence of str
         Derivatives compared.
     """
-    from spaceplane.aerodynamics.nal_geometry import NalGeometry, build_nal_mesh
-
     p = params or NalGeometry.from_vehicle(vehicle)
     panels, values = [], {n: [] for n in names}
     mach = None
@@ -246,9 +238,6 @@ def sensitivity(vehicle, *, names=UNCALIBRATED, change: float = 0.2, mach=(1.5, 
         Derivatives reported.
     """
     from dataclasses import replace
-
-    from spaceplane.aerodynamics import piston
-    from spaceplane.aerodynamics.nal_geometry import NalGeometry, build_nal_mesh
 
     p0 = params or NalGeometry.from_vehicle(vehicle)
     mach = np.asarray(mach, float)

@@ -14,7 +14,7 @@ from pathlib import Path
 import click
 
 from spaceplane import __version__
-from spaceplane.errors import one_line
+from spaceplane.errors import InputFileError, SpaceplaneError, one_line
 
 #: command name -> (module, short help). The short help is here so that ``--help`` needs no import.
 COMMANDS = {
@@ -189,8 +189,6 @@ def main(argv=None, *, _exiting: bool = False) -> int:
     argv : list of str, optional
         Arguments (default: ``sys.argv[1:]``).
     """
-    from spaceplane.errors import SpaceplaneError
-
     with _Interrupted(exiting=_exiting) as interrupted, _Warnings() as caught:
         try:
             # make_context + invoke rather than cli.main: click's main answers Ctrl-C by printing an
@@ -211,8 +209,6 @@ def main(argv=None, *, _exiting: bool = False) -> int:
             if isinstance(exc, click.ClickException):
                 return _error(caught.folded(exc.format_message())) if exc.exit_code in (1, 2) else exc.exit_code
             if isinstance(exc, SpaceplaneError):
-                from spaceplane.errors import InputFileError
-
                 message = str(exc) if isinstance(exc, InputFileError) \
                     else _with_options(str(exc), argv)
                 return _error(caught.folded(message))

@@ -2,9 +2,16 @@
 
 import click
 
-from spaceplane.cli._common import json_option, mach_option, out_option, vehicle_option
+from spaceplane.cli._common import json_option, mach_option, out_option, print_table, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import flatten
+from spaceplane.control.departure import spiral_study
+from spaceplane.control.design import design_points
+from spaceplane.control.regions import get_region, rate_modes
+from spaceplane.formatting import format_number as fmt
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.io.serialize import dumps
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("design")
@@ -34,10 +41,6 @@ def command(vehicle, step, region, cls, category, machs, reference, as_json, out
     sensitivities S of eq (25) (d lambda/dK for a spiral root near zero); LCDP and C_n_beta,dyn
     (eqs 28-29) per deg; surface deflections in deg per deg of alpha (elevator) or beta (eq 23).
     """
-    from spaceplane.control.design import design_points
-    from spaceplane.control.regions import get_region, rate_modes
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     reg = get_region(region, cls=cls, category=category)  # clear errors before any work
     mach_list = flatten(machs) if machs else None
@@ -70,9 +73,7 @@ def command(vehicle, step, region, cls, category, machs, reference, as_json, out
 
 
 def _write(vehicle, step1, step2, reference, out_dir):
-    from spaceplane.io.serialize import dumps
-    from spaceplane.control.departure import spiral_study
-    from spaceplane.io.atomic import atomic_directory
+    # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
     from spaceplane.plots._style import save
     from spaceplane.plots.design import (plot_figure_8, plot_figure_9, plot_figure_10, plot_figure_11,
                                          plot_figure_12)
@@ -92,8 +93,6 @@ def _write(vehicle, step1, step2, reference, out_dir):
 
 
 def _root(roots):
-    from spaceplane.formatting import format_number as fmt
-
     z = roots[0]
     if len(roots) == 2 and abs(z.imag) > 0:
         return f"{fmt(z.real)} ± {fmt(abs(z.imag))}i"
@@ -101,9 +100,6 @@ def _root(roots):
 
 
 def _print(vehicle, points, payload, step, region):
-    from spaceplane.cli._common import print_table
-    from spaceplane.formatting import format_number as fmt
-
     title = f"{vehicle.name}: step {step} design" + (f", region {region.name}" if step == 2 else "")
     rows = []
     for p, d in zip(points, payload):

@@ -5,6 +5,8 @@ import click
 from spaceplane.cli._common import json_option, out_option, vehicle_option
 from spaceplane.cli._envelope import echo_envelope
 from spaceplane.cli.options import Number
+from spaceplane.interop.jsbsim_export import build_export, write_export
+from spaceplane.vehicles import load_vehicle
 
 
 @click.group("export")
@@ -32,9 +34,6 @@ def jsbsim_command(vehicle, gains, mach, config, out_dir, as_json):
     atmosphere through JSBSim's atmosphere overrides, the augmentation and the actuators.
     Run it with: JSBSim --root=DIR --script=scripts/<id>_mach<M>.xml
     """
-    from spaceplane.interop.jsbsim_export import build_export, write_export
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     ex = build_export(v, mach, gains=gains, config=config)
     files = write_export(ex, out_dir)

@@ -5,6 +5,13 @@ import click
 from spaceplane.cli._common import json_option, mach_option, out_option, seed_option, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import Number, flatten
+from spaceplane.control.gainfile import load_gain_schedule
+from spaceplane.control.margins import MIL_F_9490D, loop_responses, margins_over_mach
+from spaceplane.control.robustness import compare_designs, instability_probability
+from spaceplane.control.schedule import design_schedule
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.io.serialize import dumps
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("margins")
@@ -40,19 +47,12 @@ def command(vehicle, design, gains_file, machs, delay_ms, actuators, draws, seed
     45 deg at every loop (4.5 dB / 30 deg at the first and last design Mach number, the envelope
     edges; no phase margin asked of crossovers below 0.06 Hz).
     """
-    from spaceplane.control.margins import margins_over_mach
-    from spaceplane.control.robustness import compare_designs, instability_probability
-    from spaceplane.control.schedule import design_schedule
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     mach_list = flatten(machs) if machs else None
     conditions = conditions_for(v, reference, machs=mach_list)
     act = "vehicle" if actuators == "vehicle" else None
     delay_s = delay_ms / 1e3
     if gains_file:
-        from spaceplane.control.gainfile import load_gain_schedule
-
         schedules = {"file": load_gain_schedule(gains_file, v)}
     else:
         steps = {"step1": (1,), "step2": (2,), "both": (1, 2)}[design]
@@ -132,9 +132,7 @@ def _print(results, probs, comparison):
 def _write(out_dir, v, schedules, results, doc, nichols_mach, act, delay_s):
     import math
 
-    from spaceplane.io.serialize import dumps
-    from spaceplane.control.margins import MIL_F_9490D, loop_responses
-    from spaceplane.io.atomic import atomic_directory
+    # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
     from spaceplane.plots._style import save
     from spaceplane.plots.margins import plot_margins_vs_mach, plot_nichols
 

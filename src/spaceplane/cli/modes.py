@@ -2,9 +2,16 @@
 
 import click
 
-from spaceplane.cli._common import json_option, mach_option, out_option, vehicle_option
+from spaceplane.cli._common import json_option, mach_option, out_option, print_line, print_table, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import flatten
+from spaceplane.dynamics.modes import analyse_modes, default_machs, mode_map
+from spaceplane.formatting import format_number as fmt
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.io.serialize import dumps
+from spaceplane.trajectory import fly_ascent
+from spaceplane.vehicles import load_vehicle
+from spaceplane.vehicles.model import DERIVATIVE_NAMES
 
 
 @click.command("modes")
@@ -35,17 +42,12 @@ def command(vehicle, config, reference, machs, gravity, thrust_speed, states, ea
     Matrices in SI units with angles in rad (states alpha, beta, u, p, q, r, theta, phi, and h [m]
     with --states full; inputs elevator, aileron, rudder [rad], thrust [N]).
     """
-    from spaceplane.dynamics.modes import analyse_modes, default_machs
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     v.derivative_table(config)  # a clear error for an unknown configuration
     mach_list = flatten(machs) if machs else default_machs(v, config)
     conditions = conditions_for(v, reference, machs=mach_list)
     ascent = conditions.ascent
     if out_dir and ascent is None and v.ascent is not None:
-        from spaceplane.trajectory import fly_ascent
-
         ascent = fly_ascent(v)
     points = analyse_modes(v, mach_list, config=config, reference=conditions, gravity=gravity,
                            thrust_speed=thrust_speed, states=states, earth=earth)
@@ -63,9 +65,7 @@ def command(vehicle, config, reference, machs, gravity, thrust_speed, states, ea
 
 
 def _write(vehicle, points, config, reference, gravity, ascent, out_dir, states="paper", earth="flat"):
-    from spaceplane.io.serialize import dumps
-    from spaceplane.dynamics.modes import analyse_modes, mode_map
-    from spaceplane.io.atomic import atomic_directory
+    # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
     from spaceplane.plots._style import save
     from spaceplane.plots.modes import plot_figure_7a, plot_figure_7b, plot_mode_map
 
@@ -113,8 +113,6 @@ def _absent_modes(vehicle, config) -> dict:
     vehicle (no non-zero C_Y, C_l, C_n derivative), whose lateral roots are only kinematics."""
     import numpy as np
 
-    from spaceplane.vehicles.model import DERIVATIVE_NAMES
-
     table = vehicle.derivative_table(config)
     lateral = [n for n in DERIVATIVE_NAMES if n.startswith(("CY_", "Cl_", "Cn_")) and n in table]
     if any(np.any(np.asarray(table[n]) != 0) for n in lateral):
@@ -131,8 +129,6 @@ def _point_dict(point, absent) -> dict:
 
 
 def _fmt_mode(mode):
-    from spaceplane.formatting import format_number as fmt
-
     ev = mode.eigenvalues
     if mode.oscillatory:
         z = ev[0]
@@ -144,8 +140,6 @@ def _fmt_mode(mode):
 
 
 def _print(vehicle, points, absent):
-    from spaceplane.cli._common import print_line, print_table
-
     names = ["short_period", "phugoid", "dutch_roll", "roll", "spiral"]
     if points and "height" in points[0].modes:
         names.append("height")

@@ -16,6 +16,9 @@ from pathlib import Path
 
 import click
 
+from spaceplane.errors import SpaceplaneError
+from spaceplane.io.atomic import check_output_folder
+
 #: Largest seed accepted: SeedSequence takes any non-negative integer; 2**63 - 1 keeps seeds exact in
 #: JSON, CSV and the int64 columns of the Monte Carlo Parquet files.
 SEED_MAX = 2**63 - 1
@@ -158,9 +161,6 @@ class OutDir(click.ParamType):
         return "DIR"
 
     def convert(self, value, param, ctx):
-        from spaceplane.errors import SpaceplaneError
-        from spaceplane.io.atomic import check_output_folder
-
         if isinstance(value, Path):
             value = str(value)
         try:

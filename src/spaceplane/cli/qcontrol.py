@@ -2,9 +2,13 @@
 
 import click
 
-from spaceplane.cli._common import json_option, mach_option, out_option, vehicle_option
+from spaceplane.cli._common import json_option, mach_option, out_option, print_table, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import Number, flatten
+from spaceplane.control.qcontrol import analyse_schedule
+from spaceplane.formatting import format_poles
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("qcontrol")
@@ -25,9 +29,6 @@ def command(vehicle, machs, gains, model, reference, as_json, out_dir):
     """
     import numpy as np
 
-    from spaceplane.control.qcontrol import analyse_schedule
-    from spaceplane.vehicles import load_vehicle
-
     machs = flatten(machs)
     if gains and len(gains) != len(machs):
         raise click.BadParameter("give one --gain per --mach", param_hint="--gain")
@@ -36,7 +37,7 @@ def command(vehicle, machs, gains, model, reference, as_json, out_dir):
     reference = conditions.source
     points = analyse_schedule(v, machs or None, reference=conditions, model=model, gains=gains or None)
     if out_dir:
-        from spaceplane.io.atomic import atomic_directory
+        # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
         from spaceplane.plots._style import save
         from spaceplane.plots.qcontrol import plot_root_locus
 
@@ -57,8 +58,6 @@ def command(vehicle, machs, gains, model, reference, as_json, out_dir):
         echo_envelope(v, {"points": [p.to_dict() for p in points]}, conditions=conditions,
                       options={"machs": [p.mach for p in points], "gains": [p.K_deg_per_kPa for p in points]})
         return
-    from spaceplane.cli._common import print_table
-    from spaceplane.formatting import format_poles
 
     rows = [[f"{p.mach:g}", f"{p.K_deg_per_kPa:g}", format_poles(p.open_loop), format_poles(p.closed_loop),
              "yes" if p.stable else "NO"] for p in points]

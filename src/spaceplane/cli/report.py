@@ -5,6 +5,8 @@ import click
 from spaceplane.cli._common import json_option, out_option, seed_option, vehicle_option
 from spaceplane.cli._envelope import echo_envelope
 from spaceplane.conditions import ConsistencyWarning
+from spaceplane.report import build_report
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("report")
@@ -23,9 +25,6 @@ def command(vehicle, out_dir, seed, as_json):
     only about 10 %.)
     """
     from rich.console import Console
-
-    from spaceplane.report import build_report
-    from spaceplane.vehicles import load_vehicle
 
     v = load_vehicle(vehicle)
     con = Console(stderr=True)
@@ -50,8 +49,6 @@ def command(vehicle, out_dir, seed, as_json):
 
 def _with_bar(con, v, out_dir, seed):
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-    from spaceplane.report import build_report
 
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=con,
                   transient=True) as bar:

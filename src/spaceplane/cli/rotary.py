@@ -2,9 +2,18 @@
 
 import click
 
-from spaceplane.cli._common import json_option, mach_option, out_option, vehicle_option
+from spaceplane.aerodynamics import newtonian, piston
+from spaceplane.aerodynamics.panels import read_mesh, to_body_axes
+from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES, face_pressure, table_column
+from spaceplane.aerodynamics.study import nal_mesh_for, reference_for_mesh, rotary_study
+from spaceplane.cli._common import json_option, mach_option, out_option, print_line, print_table, vehicle_option
 from spaceplane.cli._envelope import echo_envelope
 from spaceplane.cli.options import Number, flatten
+from spaceplane.errors import SpaceplaneError
+from spaceplane.formatting import format_number as fmt
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.io.serialize import dumps
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("rotary")
@@ -39,9 +48,6 @@ def command(vehicle, mesh_file, geometry, refine, method, machs, alphas, frame, 
     """
     import numpy as np
 
-    from spaceplane.aerodynamics.study import nal_mesh_for, reference_for_mesh, rotary_study
-    from spaceplane.vehicles import load_vehicle
-
     if mesh_file and geometry:
         raise click.BadParameter("give either --mesh or --geometry, not both", param_hint="--mesh")
     machs = flatten(machs)
@@ -51,16 +57,12 @@ def command(vehicle, mesh_file, geometry, refine, method, machs, alphas, frame, 
     alpha = np.array(alphas, float) if alphas else np.array([0.0])
     params = None
     if mesh_file:
-        from spaceplane.aerodynamics.panels import read_mesh
-
         mesh = read_mesh(mesh_file, frame=frame, both_sides=both_sides)
         ref = reference_for_mesh(v, mesh, moment_point, frame)
         source = str(mesh_file)
     else:
         mesh, ref, params = nal_mesh_for(v, refine=refine)
         if moment_point is not None:
-            from spaceplane.aerodynamics.panels import to_body_axes
-
             ref = ref.moved_to(to_body_axes(np.asarray(moment_point, float), "geometric"))
         source = f"parametric NAL-like geometry, refine={refine}"
     methods = ("piston", "newtonian") if method == "both" else (method,)
@@ -78,8 +80,6 @@ def command(vehicle, mesh_file, geometry, refine, method, machs, alphas, frame, 
 
 def _check_vehicle(vehicle, mesh_file, moment_point, machs):
     """Say in one line what the vehicle lacks for this study (rather than failing inside it)."""
-    from spaceplane.errors import SpaceplaneError
-
     g = vehicle.geometry
     lacks = []
     if not machs and not any(m > 1.0 for m in vehicle.reference_machs()):
@@ -98,10 +98,7 @@ def _check_vehicle(vehicle, mesh_file, moment_point, machs):
 
 
 def _write(study, vehicle, out_dir):
-    from spaceplane.aerodynamics import newtonian, piston
-    from spaceplane.aerodynamics.rotary import face_pressure
-    from spaceplane.io.serialize import dumps
-    from spaceplane.io.atomic import atomic_directory
+    # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
     from spaceplane.plots._style import save
     from spaceplane.plots.rotary import plot_figure_a5, plot_panel_grid
 
@@ -124,10 +121,6 @@ def _write(study, vehicle, out_dir):
 
 
 def _print(study, vehicle):
-    from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES, table_column
-    from spaceplane.cli._common import print_line, print_table
-    from spaceplane.formatting import format_number as fmt
-
     s = study.mesh.summary()
     print_line(f"{vehicle.name}: {study.mesh_source}; {s['panels']} panels ({s['quads']} quads, {s['triangles']} "
                f"triangles); S = {study.reference.area_m2:g} m², b = {study.reference.span_m:g} m, "

@@ -5,6 +5,11 @@ import click
 from spaceplane.cli._common import json_option, out_option, seed_option, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import Number
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.simulation.ascent import prepare, simulate_ascent
+from spaceplane.simulation.seeds import run_seed
+from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof
+from spaceplane.vehicles import load_vehicle
 
 
 def _severity(value):
@@ -56,10 +61,6 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof
     With --dof 6 also the largest aileron, rudder [deg], sideslip and bank [deg] and the fraction
     of the time each surface is at a position or rate limit.
     """
-    from spaceplane.simulation.ascent import prepare, simulate_ascent
-    from spaceplane.simulation.seeds import run_seed
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     if dof == "6":
         _sixdof(v, int(run_seed(seed, run_index)[0]), turbulence, _severity(severity), feedforward, dt, gains, earth,
@@ -70,7 +71,7 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof
                     reference=conditions)
     result = simulate_ascent(v, seed=seed, run=run_index, setup=setup)
     if out_dir:
-        from spaceplane.io.atomic import atomic_directory
+        # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
         from spaceplane.plots._style import save
         from spaceplane.plots.simulation import plot_figure_14
 
@@ -92,13 +93,11 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof
 
 def _sixdof(v, seed, turbulence, severity, feedforward, dt, gains, earth, as_json, out_dir):
     """``simulate --dof 6``: compute, then write and print."""
-    from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof
-
     setup = prepare_sixdof(v, gains=gains, turbulence=turbulence, severity=severity, earth=earth, dt=dt,
                            feedforward=feedforward)
     result = simulate_sixdof(v, seed=seed, setup=setup)
     if out_dir:
-        from spaceplane.io.atomic import atomic_directory
+        # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
         from spaceplane.plots._style import save
         from spaceplane.plots.sixdof import plot_sixdof_run
 

@@ -2,9 +2,14 @@
 
 import click
 
-from spaceplane.cli._common import json_option, out_option, vehicle_option
+from spaceplane.cli._common import json_option, out_option, print_line, print_table, vehicle_option
 from spaceplane.cli._envelope import echo_envelope
 from spaceplane.cli.options import Number
+from spaceplane.environment.atmosphere import get_atmosphere
+from spaceplane.formatting import format_number as fmt
+from spaceplane.io.atomic import atomic_directory
+from spaceplane.trajectory import fly_ascent
+from spaceplane.vehicles import load_vehicle
 
 
 @click.command("trajectory")
@@ -23,10 +28,6 @@ def command(vehicle, q_kpa, final_mach, atmosphere, as_json, out_dir):
 
     Units: time s, mass t, angles deg, V m/s, h m, thrust kN (--json: SI, mass kg, thrust N).
     """
-    from spaceplane.environment.atmosphere import get_atmosphere
-    from spaceplane.trajectory import fly_ascent
-    from spaceplane.vehicles import load_vehicle
-
     v = load_vehicle(vehicle)
     atm = get_atmosphere(atmosphere) if atmosphere else None
     result = fly_ascent(v, atmosphere=atm, dynamic_pressure=None if q_kpa is None else q_kpa * 1e3,
@@ -47,7 +48,7 @@ def command(vehicle, q_kpa, final_mach, atmosphere, as_json, out_dir):
 
 
 def _write(result, vehicle, out_dir):
-    from spaceplane.io.atomic import atomic_directory
+    # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
     from spaceplane.plots._style import save
     from spaceplane.plots.trajectory import plot_figure_4
 
@@ -58,9 +59,6 @@ def _write(result, vehicle, out_dir):
 
 
 def _print_table(result, vehicle):
-    from spaceplane.cli._common import print_line, print_table
-    from spaceplane.formatting import format_number as fmt
-
     ref = vehicle.reference_conditions
     i = result.initial
     print_line(f"{vehicle.name}: initial h = {fmt(i.h_m, '.1f')} m, V = {fmt(i.V_mps, '.2f')} m/s, "

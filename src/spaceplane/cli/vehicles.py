@@ -3,6 +3,10 @@
 import click
 
 from spaceplane.cli._envelope import echo_envelope, vehicle_block
+from spaceplane.errors import SpaceplaneError
+from spaceplane.io.atomic import write_text_atomic
+from spaceplane.vehicles import list_vehicles, load_vehicle
+from spaceplane.vehicles.loader import EMBEDDED, resolve_vehicle_path
 
 
 @click.command("vehicles")
@@ -18,8 +22,6 @@ def command(files, export, as_json):
     ``spaceplane vehicles --export NAME [FILE]`` writes an embedded vehicle's file (never overwriting
     an existing FILE).
     """
-    from spaceplane.vehicles import list_vehicles, load_vehicle
-
     if export is not None:
         _export(export, files)
         return
@@ -43,11 +45,6 @@ def command(files, export, as_json):
 
 def _export(name, files):
     import os
-
-    from spaceplane.errors import SpaceplaneError
-    from spaceplane.io.atomic import write_text_atomic
-    from spaceplane.vehicles import list_vehicles
-    from spaceplane.vehicles.loader import EMBEDDED, resolve_vehicle_path
 
     if name not in EMBEDDED:
         import difflib

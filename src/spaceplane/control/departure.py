@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spaceplane.control.placement import LATERAL_STRUCTURE, assign_poles_batch
+from spaceplane.control.schedule import linear_set
 from spaceplane.formatting import short_repr
 
 DEG = math.pi / 180.0
@@ -174,9 +176,6 @@ def spiral_study(vehicle, machs=(1.5, 7.1, 12.0), spirals=FIG10_SPIRAL_ROOTS, *,
     -------
     SpiralStudy
     """
-    from spaceplane.control.placement import LATERAL_STRUCTURE, assign_poles_batch
-    from spaceplane.control.schedule import linear_set
-
     ls = linear_set(vehicle, machs, config=config, reference=reference, ascent=ascent)
     spirals = np.asarray(spirals, dtype=float)
     K = np.full((len(ls.mach), spirals.size, 4), np.nan)

@@ -20,8 +20,11 @@ from spaceplane.control.departure import departure_from_params
 from spaceplane.control.minnorm import identify_modes, min_norm_batch
 from spaceplane.control.placement import (LATERAL_STRUCTURE, LATERAL_TARGETS, LONGITUDINAL_STRUCTURE,
                                           SHORT_PERIOD_TARGET)
+from spaceplane.control.regions import get_region
 from spaceplane.control.schedule import linear_set, load_factor_per_alpha, step1_gains
 from spaceplane.control.sensitivity import NEAR_ZERO, eigen_decomposition, eigenvalue_gradients, relative_sensitivity
+from spaceplane.dynamics.modes import default_machs
+from spaceplane.errors import SpaceplaneError
 from spaceplane.formatting import short_repr
 
 DEG = math.pi / 180.0
@@ -255,10 +258,6 @@ def design_points(vehicle, machs=None, *, step: int = 1, region="paper", cls: st
     -------
     list of DesignPoint
     """
-    from spaceplane.control.regions import get_region
-    from spaceplane.dynamics.modes import default_machs
-    from spaceplane.errors import SpaceplaneError
-
     if step not in (1, 2):
         raise SpaceplaneError(f"step must be 1 or 2, not {step!r}")
     reg = get_region(region, cls=cls, category=category) if step == 2 else None

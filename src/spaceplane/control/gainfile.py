@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from spaceplane.control.schedule import GainSchedule, linear_set
 from spaceplane.errors import InputFileError
 from spaceplane.io.toml import Table, load_toml
 
@@ -48,8 +49,6 @@ def load_gain_schedule(path, vehicle, *, reference: str = "table", config: str =
     InputFileError
         One line ``FILE: key: problem`` (a gain file is not a vehicle file).
     """
-    from spaceplane.control.schedule import GainSchedule, linear_set
-
     path = Path(path)
     root = Table(load_toml(path), path.name)
     version = root.integer("schema_version", 1)

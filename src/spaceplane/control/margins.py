@@ -53,6 +53,7 @@ from scipy.linalg import matrix_balance
 from scipy.optimize import minimize_scalar
 
 from spaceplane.control.placement import LATERAL_STRUCTURE, LONGITUDINAL_STRUCTURE
+from spaceplane.control.schedule import linear_set
 from spaceplane.errors import SpaceplaneError
 
 #: MIL-F-9490D (1975), Table I (gain and phase margin requirements): 6 dB (either way) and 45 deg
@@ -853,8 +854,6 @@ def margins_over_mach(vehicle, schedule, machs=None, *, actuators="vehicle", del
     -------
     list of MarginPoint
     """
-    from spaceplane.control.schedule import linear_set
-
     if delay_s < 0 or not math.isfinite(delay_s):
         raise SpaceplaneError(f"delay must be a finite non-negative number of seconds, got {delay_s!r}")
     machs = schedule.mach if machs is None else np.atleast_1d(np.asarray(machs, dtype=float))
@@ -908,8 +907,6 @@ def loop_responses(vehicle, schedule, mach: float, *, actuators="vehicle", delay
     dict
         ``"w"`` -> frequencies; ``(axis, point)`` -> complex ``L(jw)`` of each active loop.
     """
-    from spaceplane.control.schedule import linear_set
-
     w = np.geomspace(1e-3, 1e3, 2000) if w is None else np.asarray(w, dtype=float)
     act = vehicle.actuators if isinstance(actuators, str) and actuators == "vehicle" else actuators
     ls = linear_set(vehicle, [mach], config=schedule.config, reference=schedule.reference)

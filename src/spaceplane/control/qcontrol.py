@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spaceplane.conditions import resolve_conditions
+from spaceplane.control.rootlocus import LocusData, gain_locus
 from spaceplane.dynamics.eom import conditions_from_ascent
 from spaceplane.errors import SpaceplaneError
 from spaceplane.formatting import format_poles, short_repr
@@ -190,8 +191,6 @@ class PointMassModel:
         gains_deg_per_kPa : array_like
             Gains K [deg/kPa].
         """
-        from spaceplane.control.rootlocus import LocusData, gain_locus
-
         gains = np.asarray(gains_deg_per_kPa, dtype=float)
         loc = gain_locus(self.A, self.b, self.c, gain_si(gains), name="K [deg/kPa]")
         return LocusData(gains, loc.branches, loc.open_loop_poles, loc.zeros, loc.name)

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from spaceplane.errors import SpaceplaneError
+from spaceplane.io.toml import Table, load_toml
 
 MODES = ("short_period", "phugoid", "dutch_roll", "roll", "spiral")
 TWO_ROOT_MODES = ("short_period", "phugoid", "dutch_roll")
@@ -283,8 +284,6 @@ def _roots(value):
 @lru_cache(maxsize=1)
 def load_handling_qualities() -> dict:
     """The limits of ``spaceplane/data/handling_qualities.toml`` as plain data (validated)."""
-    from spaceplane.io.toml import Table, load_toml
-
     path = resources.files("spaceplane.data").joinpath("handling_qualities.toml")
     root = Table(load_toml(path), "handling_qualities.toml")
     root.integer("schema_version")
@@ -443,8 +442,6 @@ def load_region(path) -> Region:
     InputFileError
         Malformed file (one line naming the file and key).
     """
-    from spaceplane.io.toml import Table, load_toml
-
     path = Path(path)
     root = Table(load_toml(path), path.name)
     name = root.string("name", path.stem)

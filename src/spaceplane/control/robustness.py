@@ -32,6 +32,8 @@ import numpy as np
 
 from spaceplane.control.margins import NEUTRAL_TOL, augment
 from spaceplane.control.placement import LATERAL_STRUCTURE, LONGITUDINAL_STRUCTURE
+from spaceplane.control.schedule import linear_set
+from spaceplane.errors import SpaceplaneError
 
 #: Margins compared between the designs: (label, getter of a LoopMargins, larger is better).
 COMPARED = (
@@ -191,8 +193,7 @@ def instability_probability(vehicle, schedule, *, campaign="dispersed", draws: i
     -------
     InstabilityProbability
     """
-    from spaceplane.control.schedule import linear_set
-    from spaceplane.errors import SpaceplaneError
+    # here, not at the top: simulation/ is above control/ in the data flow (these draws are its dispersions)
     from spaceplane.simulation.campaign import Campaign, load_campaign, run_seed
     from spaceplane.simulation.montecarlo import dispersion_arguments
 

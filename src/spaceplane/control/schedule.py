@@ -22,6 +22,11 @@ import numpy as np
 from spaceplane.conditions import resolve_conditions
 from spaceplane.control.placement import (LATERAL_STRUCTURE, LATERAL_TARGETS, LONGITUDINAL_STRUCTURE,
                                           SHORT_PERIOD_TARGET, assign_poles_batch)
+from spaceplane.control.regions import get_region
+from spaceplane.dynamics.eom import INPUT_NAMES, STATE_NAMES, vehicle_parameters
+from spaceplane.dynamics.linearize import (LATERAL_INPUTS, LATERAL_STATES, LONGITUDINAL_INPUTS, LONGITUDINAL_STATES,
+                                           jacobians)
+from spaceplane.dynamics.modes import default_machs, reference_conditions
 from spaceplane.errors import SpaceplaneError
 from spaceplane.formatting import short_repr
 
@@ -271,11 +276,6 @@ def linear_set(vehicle, machs, *, config: str = "clean", reference=None, gravity
     -------
     LinearSet
     """
-    from spaceplane.dynamics.eom import INPUT_NAMES, STATE_NAMES, vehicle_parameters
-    from spaceplane.dynamics.linearize import (LATERAL_INPUTS, LATERAL_STATES, LONGITUDINAL_INPUTS,
-                                               LONGITUDINAL_STATES, jacobians)
-    from spaceplane.dynamics.modes import reference_conditions
-
     machs = np.atleast_1d(np.asarray(machs, dtype=float))
     conds = reference_conditions(vehicle, machs, reference=reference, ascent=ascent)
     params = vehicle_parameters(vehicle, conds, config, gravity)
@@ -362,8 +362,6 @@ def design_schedule(vehicle, machs=None, *, step: int = 1, reference=None, confi
     >>> s.at(2.5).K_longitudinal.shape
     (2,)
     """
-    from spaceplane.dynamics.modes import default_machs
-
     if step not in (1, 2):
         raise SpaceplaneError(f"step must be 1 or 2, not {step!r}")
     machs = default_machs(vehicle, config) if machs is None else machs
@@ -379,8 +377,8 @@ def design_schedule(vehicle, machs=None, *, step: int = 1, reference=None, confi
     meta = {"lateral_real_solutions": [int(len(a.solutions)) for a in lat],
             "lateral_complex_solutions": [int(a.n_complex) for a in lat]}
     if step == 2:
+        # here, not at the top: scipy.optimize costs 0.24-0.39 s of import (-X importtime); only step 2 needs it
         from spaceplane.control.minnorm import min_norm_batch
-        from spaceplane.control.regions import get_region
 
         reg = get_region(region)
         which = {"best": "best", "from_step1": "from_start"}.get(step2_solution)

@@ -57,8 +57,9 @@ from typing import Mapping
 
 import numpy as np
 
-from spaceplane.errors import SpaceplaneError
-from spaceplane.vehicles.model import DERIVATIVE_NAMES
+from spaceplane.dynamics.axes import derivatives_to_body, inertia_to_body, remove_thrust_from_CX_u
+from spaceplane.errors import DataRangeError, SpaceplaneError
+from spaceplane.vehicles.model import DERIVATIVE_NAMES, inertia_tensor
 
 DEG = math.pi / 180.0
 
@@ -365,8 +366,6 @@ def _inertia_rows(vehicle) -> np.ndarray:
     the stability axes of each row, rotated here to body axes at the row's alpha0 (``R J R^T``,
     :func:`spaceplane.dynamics.axes.inertia_to_body`).
     """
-    from spaceplane.vehicles.model import inertia_tensor
-
     ref = vehicle.reference_conditions
     mass = vehicle.mass
     n = len(ref.mach)
@@ -379,8 +378,6 @@ def _inertia_rows(vehicle) -> np.ndarray:
 
     J = inertia_tensor(*(col(k) for k in ("Ixx_kgm2", "Iyy_kgm2", "Izz_kgm2", "Ixy_kgm2", "Ixz_kgm2", "Iyz_kgm2")))
     if stability:
-        from spaceplane.dynamics.axes import inertia_to_body
-
         J = inertia_to_body(J, np.asarray(ref["alpha_deg"], dtype=float) * DEG)
     return J
 
@@ -556,7 +553,6 @@ def conditions_from_ascent(vehicle, ascent, machs) -> list[FlightCondition]:
     hist = ascent.history
     M = np.asarray(hist["mach"])
     machs = np.atleast_1d(np.asarray(machs, dtype=float))
-    from spaceplane.errors import DataRangeError
 
     bad = (machs < M[0] - 1e-9) | (machs > M[-1] + 1e-9)
     if np.any(bad):
@@ -663,15 +659,11 @@ def eom_parameters(conditions, derivatives, *, span_m, mean_chord_m, reference_a
     thrust0 = np.array([fc.thrust_N for fc in conditions])
     dTdV = np.array([fc.dthrust_dV_N_per_mps for fc in conditions], dtype=float)
     if includes_thrust:
-        from spaceplane.dynamics.axes import remove_thrust_from_CX_u
-
         # the thrust (body x-axis) along the table's x-axis: at alpha0 to it in stability axes
         derivs["CX_u"] = remove_thrust_from_CX_u(derivs["CX_u"], thrust0, dTdV, V0,
                                                  [fc.dynamic_pressure_Pa for fc in conditions], reference_area_m2,
                                                  thrust_angle_rad=alpha0 if axes == "stability" else 0.0)
     if axes == "stability":
-        from spaceplane.dynamics.axes import derivatives_to_body
-
         body = derivatives_to_body(derivs, alpha0)
         stray = [k for k, v in body.items() if k not in KERNEL_DERIVATIVES and np.any(v != 0)]
         if stray:  # cannot happen for a symmetric vehicle's derivatives; never drop a term silently

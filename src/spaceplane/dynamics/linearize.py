@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spaceplane.dynamics.eom import INPUT_NAMES, INPUT_UNITS, STATE_NAMES, STATE_UNITS, EOMParameters, state_derivative
+from spaceplane.errors import SpaceplaneError
 from spaceplane.formatting import short_repr
 
 #: Longitudinal and lateral subsystems (§4.1: "longitudinal and lateral ... can be treated separately").
@@ -211,8 +212,6 @@ def jacobians(params: EOMParameters, x0=None, delta0=None):
     B = np.transpose(J[:, 8:, :], (0, 2, 1))
     bad = ~(np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(B), axis=(1, 2)))
     if np.any(bad):
-        from spaceplane.errors import SpaceplaneError
-
         k = int(np.flatnonzero(bad)[0])
         raise SpaceplaneError(f"the linear model at Mach {params.mach[k]:g} is not finite (overflow in eq 16): "
                               "check the vehicle's geometry, mass, inertia and reference conditions")

@@ -40,7 +40,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spaceplane.conditions import resolve_conditions
-from spaceplane.dynamics.linearize import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
+from spaceplane.dynamics.eom import STATE_NAMES, vehicle_parameters
+from spaceplane.dynamics.linearize import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel, jacobians, linearize
+from spaceplane.dynamics.sixdof import linearize_sixdof
 from spaceplane.formatting import format_poles, short_repr
 
 #: mode -> (subsystem, characteristic states, number of roots)
@@ -444,9 +446,6 @@ def analyse_modes(vehicle, machs=None, *, config: str = "clean", reference=None,
     >>> sp.eigenvalues.round(2)
     array([-0.74+3.13j, -0.74-3.13j])
     """
-    from spaceplane.dynamics.eom import vehicle_parameters
-    from spaceplane.dynamics.linearize import linearize
-
     machs = default_machs(vehicle, config) if machs is None else [float(m) for m in machs]
     source = resolve_conditions(vehicle, reference, ascent)
     conds = source.at(machs)
@@ -454,8 +453,6 @@ def analyse_modes(vehicle, machs=None, *, config: str = "clean", reference=None,
         params = vehicle_parameters(vehicle, conds, config, gravity, thrust_speed=thrust_speed)
         models = linearize(params, config=config, conditions=conds)
     else:
-        from spaceplane.dynamics.sixdof import linearize_sixdof
-
         models = linearize_sixdof(vehicle, conds, config=config, gravity=gravity, earth=earth, states=states,
                                   thrust_speed=thrust_speed)
     return mode_sets(models, reference=source.source)
@@ -636,9 +633,6 @@ def mode_map(vehicle, machs=None, *, n_points: int = 211, config: str = "clean",
     -------
     ModeMap
     """
-    from spaceplane.dynamics.eom import vehicle_parameters
-    from spaceplane.dynamics.linearize import jacobians
-
     table = vehicle.derivative_table(config)
     source = resolve_conditions(vehicle, reference, ascent)
     if machs is None:
@@ -649,7 +643,6 @@ def mode_map(vehicle, machs=None, *, n_points: int = 211, config: str = "clean",
     conds = source.at(machs)
     params = vehicle_parameters(vehicle, conds, config, gravity)
     A, _, _ = jacobians(params)
-    from spaceplane.dynamics.eom import STATE_NAMES
 
     lon = [STATE_NAMES.index(s) for s in LONGITUDINAL_STATES]
     lat = [STATE_NAMES.index(s) for s in LATERAL_STATES]

@@ -33,6 +33,7 @@ from importlib import resources
 import numpy as np
 
 from spaceplane.errors import DataRangeError, SpaceplaneError
+from spaceplane.io.toml import Table, load_toml
 
 FT = 0.3048
 KT = 0.514444
@@ -185,8 +186,6 @@ class TurbulenceTable:
 @functools.lru_cache(maxsize=1)
 def load_turbulence_table() -> TurbulenceTable:
     """The MIL-F-8785C tables shipped in ``spaceplane/data/turbulence_mil_f_8785c.toml``."""
-    from spaceplane.io.toml import Table, load_toml
-
     path = resources.files("spaceplane.data").joinpath("turbulence_mil_f_8785c.toml")
     root = Table(load_toml(path), "turbulence_mil_f_8785c.toml")
     root.integer("schema_version")

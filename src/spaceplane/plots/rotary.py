@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from spaceplane.aerodynamics.panels import from_body_axes
+from spaceplane.aerodynamics.rotary import table_column
 from spaceplane.plots._style import FULL_WIDTH_IN, PAPER_MARKER, RC, new_figure, wrap_title
 
 #: figure key -> (title, derivatives); (c) is printed as "C_Yr, C_Yv, C_Ya" in the paper's text,
@@ -36,8 +38,6 @@ def plot_figure_a5(piston=None, newtonian=None, table=None, *, alpha_index: int 
     table_label : str
     """
     import matplotlib.pyplot as plt
-
-    from spaceplane.aerodynamics.rotary import table_column
 
     figs = {}
     alpha = None
@@ -90,8 +90,6 @@ def plot_panel_grid(mesh, *, title: str = "Fig. A-4 Surface grid (panel model)")
     """
     import matplotlib.pyplot as plt
     from matplotlib.collections import PolyCollection
-
-    from spaceplane.aerodynamics.panels import from_body_axes
 
     pts = from_body_axes(mesh.points, "geometric")
     faces = mesh.faces

@@ -9,8 +9,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from spaceplane import __version__
 from spaceplane.conditions import flight_conditions
 from spaceplane.io.atomic import atomic_directory, write_text_atomic
+from spaceplane.io.serialize import dumps
+from spaceplane.plots._style import save
 from spaceplane.report.html import CSS, esc, size_images, table
 from spaceplane.report.sections import SECTIONS
 from spaceplane.verification.paper import PaperScoring, paper_scoring
@@ -99,8 +102,6 @@ class ReportContext:
         fig : matplotlib Figure
             The figure (closed once handed over).
         """
-        from spaceplane.plots._style import save
-
         rel = f"figures/{name}.png"
         if self.renderer is None:
             self.figures[rel] = save(fig, self.out / rel)
@@ -145,16 +146,12 @@ class ReportContext:
         obj : object
             JSON-serialisable data (NumPy values are converted).
         """
-        from spaceplane.io.serialize import dumps
-
         return self.write_text(rel, dumps(obj, strict=False, indent=2) + "\n")
 
 
 def _render(blob: bytes, path: str) -> dict:
     """Renderer process: unpickle a Figure made by this package, save it (atomically), describe it."""
     import pickle
-
-    from spaceplane.plots._style import save
 
     return save(pickle.loads(blob), path)  # a figure pickled by this same build, never an input file
 
@@ -220,8 +217,6 @@ def build_report(vehicle, out_dir="report", *, seed: int = 0, quick: bool = Fals
         Summary: path, the vehicle's scoring, the scoreboard (reproduced / explained / unexplained per
         table), the totals (``cells``), every compared cell, seconds taken.
     """
-    from spaceplane import __version__
-
     start = time.perf_counter()
     out_dir = Path(out_dir)
     with atomic_directory(out_dir) as tmp:

@@ -38,11 +38,15 @@ from typing import Mapping
 import numpy as np
 
 from spaceplane.conditions import resolve_conditions
+from spaceplane.control.schedule import design_schedule
+from spaceplane.dynamics.eom import state_derivative, vehicle_parameters
+from spaceplane.environment.turbulence import SpectralGustField, load_turbulence_table
 from spaceplane.errors import SpaceplaneError
-from spaceplane.formatting import short_repr
+from spaceplane.formatting import history_csv, short_repr
 from spaceplane.simulation.seeds import run_seed
 from spaceplane.kernels.pointmass import polar_table
 from spaceplane.simulation._kernel import N_STATE, REC_NAMES, BatchRuns, SimulationModel, Stepping, simulate_batch
+from spaceplane.trajectory import fly_ascent
 
 DEG = math.pi / 180.0
 LONGITUDINAL = (0, 4, 2, 6)  # alpha, q, u, theta in the 8-state vector of eq (20)
@@ -98,8 +102,6 @@ def turbulence_columns(params) -> np.ndarray:
     params : EOMParameters
         Reference points (from :func:`spaceplane.dynamics.eom.vehicle_parameters`).
     """
-    from spaceplane.dynamics.eom import state_derivative
-
     h = 1e-30
     shifted = dataclasses.replace(params, alpha0=params.alpha0 - 1j * h)
     x0 = params.reference_state().astype(complex)
@@ -135,9 +137,6 @@ def build_plant(vehicle, machs=None, *, gains=None, schedule=None, reference=Non
     config : str
         Derivative table.
     """
-    from spaceplane.control.schedule import design_schedule
-    from spaceplane.dynamics.eom import vehicle_parameters
-
     reference = resolve_conditions(vehicle, reference, ascent)
     if schedule is None:
         schedule = design_schedule(vehicle, machs, step=1, reference=reference, config=config, gravity=gravity)
@@ -207,8 +206,6 @@ class SimulationResult:
 
     def history_csv(self) -> str:
         """The time histories as CSV text, header ``name [unit]``."""
-        from spaceplane.formatting import history_csv
-
         return history_csv(self.history, HISTORY_UNITS)
 
 
@@ -275,9 +272,6 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
     feedforward : {"reference", "initial"}
         Angle-of-attack offset of the Q controller (see :func:`simulate_ascent`).
     """
-    from spaceplane.environment.turbulence import load_turbulence_table
-    from spaceplane.trajectory import fly_ascent
-
     if turbulence not in GUST_MODES:
         raise SpaceplaneError(f"unknown turbulence model {turbulence!r}; use one of {', '.join(GUST_MODES)}")
     if not dt > 0 or not record_dt > 0:
@@ -353,8 +347,6 @@ def gust_arrays(setup: Setup, rngs) -> tuple[np.ndarray, np.ndarray, float]:
     rngs : sequence of numpy.random.Generator
         One per run.
     """
-    from spaceplane.environment.turbulence import SpectralGustField
-
     R = len(rngs)
     if setup.turbulence == "paper":
         n = int(setup.distance_m / setup.cell_m) + 2

@@ -13,10 +13,9 @@ from spaceplane.environment.atmosphere import ATMOSPHERES
 from spaceplane.errors import VehicleFileError
 from spaceplane.mach_table import MachTable
 from spaceplane.propulsion import RationalFactor, SeparableRationalEngine
-from spaceplane.io.toml import Table, decode_utf8, parse_toml, read_bytes_limited
-from spaceplane.vehicles.model import (
-    DEFAULT_ACTUATORS, DERIVATIVE_NAMES, SURFACES, Actuator, AscentSpec, Environment, Geometry, MassProperties,
-    Vehicle)
+from spaceplane.io.toml import Table, _did_you_mean, decode_utf8, parse_toml, read_bytes_limited
+from spaceplane.vehicles.model import (DEFAULT_ACTUATORS, DERIVATIVE_NAMES, SURFACES, Actuator, AscentSpec, Environment,
+                                       Geometry, MassProperties, Vehicle, inertia_tensor)
 
 SCHEMA_VERSION = 1
 EMBEDDED = {"nal-spaceplane": "nal_spaceplane.toml",
@@ -266,7 +265,6 @@ def _read_reference_conditions(t: Table, mass: MassProperties) -> MachTable:
     if meta["inertia_axes"] == "stability" and not have:
         raise t.error("inertia_axes", "is 'stability' but the table has no moments of inertia (Ixx_kgm2, "
                                       "Iyy_kgm2, Izz_kgm2); [mass] is in body axes")
-    from spaceplane.vehicles.model import inertia_tensor
 
     cols = table.columns
     n = len(table.mach)
@@ -293,8 +291,6 @@ def _read_actuators(t: Table | None) -> dict:
         if name == "source":
             continue
         if name not in SURFACES:
-            from spaceplane.io.toml import _did_you_mean
-
             raise t.error(name, f"unknown control surface{_did_you_mean(name, list(SURFACES))} "
                                 f"(have {', '.join(SURFACES)})")
         s = t.table(name)

@@ -10,6 +10,8 @@ from typing import Mapping
 import numpy as np
 
 from spaceplane.aerodynamics.polar import Polar
+from spaceplane.environment.atmosphere import get_atmosphere
+from spaceplane.errors import SpaceplaneError
 from spaceplane.formatting import short_repr
 from spaceplane.mach_table import MachTable
 from spaceplane.propulsion import SeparableRationalEngine
@@ -235,8 +237,6 @@ class Vehicle:
         config : str
             Configuration, e.g. ``"clean"`` (Table A.2) or ``"canard"`` (Table A.3).
         """
-        from spaceplane.errors import SpaceplaneError
-
         try:
             return self.derivatives[config]
         except KeyError:
@@ -261,8 +261,6 @@ class Vehicle:
         attributes : str
             Vehicle attributes an analysis needs (e.g. ``"ascent"``, ``"polar"``).
         """
-        from spaceplane.errors import SpaceplaneError
-
         missing = [self._TABLES[a] for a in attributes if getattr(self, a) is None]
         if missing:
             where = f" ({self.path.name})" if self.path else ""
@@ -280,8 +278,6 @@ class Vehicle:
 
     def atmosphere_model(self):
         """The atmosphere model object the vehicle file selects."""
-        from spaceplane.environment.atmosphere import get_atmosphere
-
         return get_atmosphere(self.environment.atmosphere)
 
     def summary(self) -> dict:

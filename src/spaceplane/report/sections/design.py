@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from spaceplane.control.departure import spiral_study
+from spaceplane.control.design import design_points
+from spaceplane.dynamics.modes import default_machs
+from spaceplane.plots.design import plot_figure_10, plot_figure_11, plot_figure_12, plot_figure_8, plot_figure_9
+from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, esc, figure, fmt, table
 from spaceplane.verification.design import compare_design
 
@@ -30,9 +35,6 @@ LAT_COLS = (("dr_re", "Re dr"), ("dr_im", "Im dr"), ("ro_re", "Re ro"), ("s_re",
 
 
 def _points(ctx):
-    from spaceplane.control.design import design_points
-    from spaceplane.dynamics.modes import default_machs
-
     vehicle = ctx.vehicle
     reference = ctx.conditions
 
@@ -54,10 +56,6 @@ def _root(roots):
 
 
 def build(ctx):
-    from spaceplane.control.departure import spiral_study
-    from spaceplane.plots.design import plot_figure_8, plot_figure_9, plot_figure_10, plot_figure_11, plot_figure_12
-    from spaceplane.report.builder import Section
-
     vehicle = ctx.vehicle
     if "clean" not in vehicle.derivatives:
         return Section(id="design", title=TITLE, html="<p>The vehicle file has no 'clean' derivative table.</p>")

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from spaceplane.control.regions import mil_region, paper_region
+from spaceplane.dynamics.modes import MODE_LABELS, MODE_NAMES, analyse_modes, default_machs, mode_map
+from spaceplane.plots.modes import plot_figure_7a, plot_figure_7b, plot_mode_map
+from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, esc, figure, fmt, table
+from spaceplane.trajectory import fly_ascent
 from spaceplane.verification.modes import compare_claims, compare_unaugmented, published_modes
 
 TITLE = "Unaugmented dynamic stability (§4, eqs 16-21, Fig. 7)"
@@ -26,8 +31,6 @@ GRAVITY_TEXT = {"paper": "m g sin(Phi) as printed (option: m g cos(theta) sin(Ph
 
 
 def _points(ctx, config):
-    from spaceplane.dynamics.modes import analyse_modes, default_machs
-
     vehicle = ctx.vehicle
     reference = ctx.conditions
 
@@ -40,8 +43,6 @@ def _points(ctx, config):
 
 
 def _ascent(ctx):
-    from spaceplane.trajectory import fly_ascent
-
     return ctx.cached("ascent", lambda: fly_ascent(ctx.vehicle))
 
 
@@ -53,11 +54,6 @@ def _mode_text(mode):
 
 
 def build(ctx):
-    from spaceplane.control.regions import mil_region, paper_region
-    from spaceplane.dynamics.modes import MODE_LABELS, MODE_NAMES, mode_map
-    from spaceplane.plots.modes import plot_figure_7a, plot_figure_7b, plot_mode_map
-    from spaceplane.report.builder import Section
-
     vehicle = ctx.vehicle
     configs = list(vehicle.derivatives)
     if not configs:
@@ -148,8 +144,6 @@ def _vehicle_note(vehicle, config) -> str:
 
 def _finish(ctx, vehicle, clean, canard, parts, comparisons):
     import numpy as np
-
-    from spaceplane.report.builder import Section
 
     if ctx.scoring.shown:
         comp = compare_unaugmented(clean)

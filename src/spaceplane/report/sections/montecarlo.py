@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from spaceplane.plots.montecarlo import PAPER_LINES, plot_histograms, plot_worst_run
+from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, table
 from spaceplane.report.sections.simulation import N_SEEDS, N_SEEDS_QUICK
+from spaceplane.report.sections.trajectory import ascent
+from spaceplane.simulation.ascent import prepare, simulate_ascent
+from spaceplane.simulation.campaign import Campaign, load_campaign
+from spaceplane.simulation.montecarlo import run_campaign
 
 TITLE = "Monte Carlo campaigns of the turbulent ascent (§6)"
 N_RUNS = 100
@@ -23,12 +29,6 @@ def _stats_table(result) -> str:
 
 
 def build(ctx):
-    from spaceplane.plots.montecarlo import PAPER_LINES, plot_histograms, plot_worst_run
-    from spaceplane.report.builder import Section
-    from spaceplane.simulation.ascent import prepare, simulate_ascent
-    from spaceplane.simulation.campaign import Campaign, load_campaign
-    from spaceplane.simulation.montecarlo import run_campaign
-
     vehicle = ctx.vehicle
     if vehicle.q_controller is None or "clean" not in vehicle.derivatives:
         return Section(id="montecarlo", title=TITLE,
@@ -42,8 +42,6 @@ def build(ctx):
                             "(<code>pip install 'spaceplane[montecarlo]'</code>).</p>")
     setup = ctx.cache.get("simulation_setup")
     if setup is None:
-        from spaceplane.report.sections.trajectory import ascent
-
         setup = prepare(vehicle, turbulence="paper", severity="light", ascent=ascent(ctx),
                         reference=ctx.conditions)
         ctx.cache["simulation_setup"] = setup

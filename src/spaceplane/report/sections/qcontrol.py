@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from spaceplane.control.qcontrol import analyse_schedule, point_mass_model, reference_from_condition
+from spaceplane.formatting import format_poles
+from spaceplane.plots.qcontrol import plot_figure_a6
+from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, esc, figure, table
 from spaceplane.verification.qcontrol import compare_appendix_3
 
@@ -11,11 +15,6 @@ TITLE = "Trajectory control: dynamic-pressure loop (App. 3, Fig. A-6)"
 
 
 def build(ctx):
-    from spaceplane.control.qcontrol import analyse_schedule, point_mass_model, reference_from_condition
-    from spaceplane.formatting import format_poles
-    from spaceplane.plots.qcontrol import plot_figure_a6
-    from spaceplane.report.builder import Section
-
     vehicle = ctx.vehicle
     if vehicle.q_controller is None:
         return Section(id="qcontrol", title=TITLE, html="<p>The vehicle file has no [q_controller] gains.</p>")

@@ -4,6 +4,12 @@ from __future__ import annotations
 
 import math
 
+from spaceplane.control.margins import MIL_F_9490D, MIL_F_9490D_EDGE, loop_responses, margins_over_mach
+from spaceplane.control.robustness import compare_designs, instability_probability
+from spaceplane.control.schedule import design_schedule
+from spaceplane.errors import SpaceplaneError
+from spaceplane.plots.margins import plot_margins_vs_mach, plot_nichols
+from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
 
 TITLE = "Robustness (beyond the paper)"
@@ -37,13 +43,6 @@ def _cells(w):
 
 
 def build(ctx):
-    from spaceplane.control.margins import MIL_F_9490D, MIL_F_9490D_EDGE, loop_responses, margins_over_mach
-    from spaceplane.control.robustness import compare_designs, instability_probability
-    from spaceplane.control.schedule import design_schedule
-    from spaceplane.errors import SpaceplaneError
-    from spaceplane.plots.margins import plot_margins_vs_mach, plot_nichols
-    from spaceplane.report.builder import Section
-
     v = ctx.vehicle
     title = TITLE if ctx.has_paper else TITLE_OTHER
     try:

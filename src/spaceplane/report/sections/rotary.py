@@ -6,8 +6,16 @@ import dataclasses
 
 import numpy as np
 
+from spaceplane.aerodynamics import newtonian, piston
+from spaceplane.aerodynamics.delta_wing import compare_delta_wing
+from spaceplane.aerodynamics.nal_geometry import CALIBRATION, planform
+from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES, face_pressure, table_column
+from spaceplane.aerodynamics.study import at_reference_alpha, grid_convergence, nal_mesh_for, sensitivity
+from spaceplane.plots.rotary import FIGURE_A5, plot_figure_a3, plot_figure_a5, plot_panel_grid
+from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, esc, figure, table
 from spaceplane.verification.paper import paper_vehicle
+from spaceplane.verification.rotary import SCORED, compare_table_a2, geometry_spread, trend_agreement
 
 TITLE = "Rotary derivatives by piston theory (Appendix 2, Fig. A-4, A-5, Table A.2)"
 
@@ -28,28 +36,15 @@ ERRATA = [
 
 
 def _study(ctx):
-    from spaceplane.aerodynamics.study import nal_mesh_for
-
     return ctx.cached("rotary_mesh", lambda: nal_mesh_for(ctx.vehicle))
 
 
 def build(ctx):
-    from spaceplane.aerodynamics import newtonian, piston
-    from spaceplane.aerodynamics.nal_geometry import CALIBRATION, planform
-    from spaceplane.aerodynamics.rotary import PAPER_DERIVATIVES, face_pressure, table_column
-    from spaceplane.aerodynamics.delta_wing import compare_delta_wing
-    from spaceplane.plots.rotary import FIGURE_A5, plot_figure_a3, plot_figure_a5, plot_panel_grid
-    from spaceplane.report.builder import Section
-    from spaceplane.aerodynamics.study import at_reference_alpha, grid_convergence, sensitivity
-    from spaceplane.verification.rotary import SCORED, compare_table_a2, geometry_spread, trend_agreement
-
     vehicle = ctx.vehicle
     missing = [t for t, v in (("[ascent]", vehicle.ascent), ("[aerodynamics.polar]", vehicle.polar),
                               ("geometry.length_m", vehicle.geometry.length_m),
                               ("geometry.cg_from_nose_fraction", vehicle.geometry.cg_from_nose_fraction)) if v is None]
     if missing:  # the panel model is the parametric NAL geometry: not for other vehicles
-        from spaceplane.report.builder import Section
-
         return Section(id="rotary", title=TITLE,
                        html=f"<p>The vehicle file has no {esc(', '.join(missing))}: the rotary-derivative study "
                             "(the parametric NAL panel geometry, piston theory matched to the polar along the "

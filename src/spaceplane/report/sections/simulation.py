@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from spaceplane.environment.turbulence import load_turbulence_table
+from spaceplane.plots.montecarlo import PAPER_LINES
+from spaceplane.plots.simulation import FIGURE_14, plot_figure_14
+from spaceplane.plots.turbulence import plot_figure_13
+from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, figure, table
+from spaceplane.report.sections.trajectory import ascent
+from spaceplane.simulation.ascent import prepare, run_batch, simulate_ascent
 from spaceplane.simulation.seeds import run_seed
 from spaceplane.verification.simulation import A_ELEVATOR, compare_section_6
 
@@ -14,14 +21,6 @@ N_SEEDS_QUICK = 5
 
 
 def build(ctx):
-    from spaceplane.environment.turbulence import load_turbulence_table
-    from spaceplane.plots.montecarlo import PAPER_LINES
-    from spaceplane.plots.simulation import FIGURE_14, plot_figure_14
-    from spaceplane.plots.turbulence import plot_figure_13
-    from spaceplane.report.builder import Section
-    from spaceplane.report.sections.trajectory import ascent
-    from spaceplane.simulation.ascent import prepare, run_batch, simulate_ascent
-
     vehicle = ctx.vehicle
     if vehicle.q_controller is None or "clean" not in vehicle.derivatives or vehicle.reference_conditions is None:
         return Section(id="simulation", title=TITLE,

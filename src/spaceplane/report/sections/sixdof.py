@@ -7,7 +7,12 @@ import warnings
 
 import numpy as np
 
+from spaceplane.errors import SpaceplaneError
+from spaceplane.kernels.closedloop import SUM_NAMES
+from spaceplane.plots.sixdof import plot_demand_envelopes
+from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
+from spaceplane.simulation.sixdof_ascent import DEMAND_BINS, prepare_sixdof, run_batch_sixdof
 
 TITLE = "6-DOF ascent in turbulence (the paper's future work)"
 #: The title for a vehicle without the paper's published data.
@@ -29,9 +34,6 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
     seed : int
         First seed.
     """
-    from spaceplane.kernels.closedloop import SUM_NAMES
-    from spaceplane.simulation.sixdof_ascent import DEMAND_BINS, run_batch_sixdof
-
     d0, ddm, nd = DEMAND_BINS
     centres = d0 + ddm * (np.arange(nd) + 0.5)
     out = {"mach": centres, "cases": {}}
@@ -80,11 +82,6 @@ def _verdict(stats, high_mach):
 
 
 def build(ctx):
-    from spaceplane.errors import SpaceplaneError
-    from spaceplane.plots.sixdof import plot_demand_envelopes
-    from spaceplane.report.builder import Section
-    from spaceplane.simulation.sixdof_ascent import prepare_sixdof
-
     v = ctx.vehicle
     try:
         setups = {}
