@@ -38,11 +38,15 @@ from typing import Mapping
 import numpy as np
 
 from spaceplane.conditions import resolve_conditions
+from spaceplane.control.schedule import design_schedule
+from spaceplane.dynamics.eom import state_derivative, vehicle_parameters
+from spaceplane.environment.turbulence import SpectralGustField, load_turbulence_table
 from spaceplane.errors import SpaceplaneError
-from spaceplane.formatting import short_repr
+from spaceplane.formatting import history_csv, short_repr
 from spaceplane.simulation.seeds import run_seed
 from spaceplane.kernels.pointmass import polar_table
 from spaceplane.simulation._kernel import N_STATE, REC_NAMES, BatchRuns, SimulationModel, Stepping, simulate_batch
+from spaceplane.trajectory import fly_ascent
 
 DEG = math.pi / 180.0
 LONGITUDINAL = (0, 4, 2, 6)  # alpha, q, u, theta in the 8-state vector of eq (20)
@@ -98,8 +102,6 @@ def turbulence_columns(params) -> np.ndarray:
     params : EOMParameters
         Reference points (from :func:`spaceplane.dynamics.eom.vehicle_parameters`).
     """
-    from spaceplane.dynamics.eom import state_derivative
-
     h = 1e-30
     shifted = dataclasses.replace(params, alpha0=params.alpha0 - 1j * h)
     x0 = params.reference_state().astype(complex)
@@ -119,21 +121,22 @@ def build_plant(vehicle, machs=None, *, gains=None, schedule=None, reference=Non
     gains : ndarray (n, 2), optional
         (K1, K2) per design point, overriding the schedule's.
     schedule : GainSchedule, optional
-        Default: a new step-1 design (:func:`spaceplane.control.schedule.design_schedule`, §5.1).
+        Default: a new step-1 design (:func:`spaceplane.control.schedule.design_schedule`, §5.1) with
+        this ``reference`` and ``gravity``. A given schedule brings its own A and b (linearised at its
+        own reference points); ``reference`` and ``gravity`` then set the turbulence columns c only.
     reference : {"table", "trajectory"} or FlightConditions, optional
-        Reference points of the linear models (default :func:`spaceplane.conditions.default_source`).
+        Reference points of the linear models (default :func:`spaceplane.conditions.default_source`),
+        resolved once here and passed on as the one object to the design and the linearisation.
     ascent : AscentResult, optional
         Reused with ``reference="trajectory"``.
     gravity : {"paper", "exact"}, optional
-        Side-force gravity of the linearisation.
+        Side-force gravity of every linearisation here (the design's and the turbulence columns').
         Default: the vehicle file's ``gravity_components``, as every analysis (``"paper"`` for the NAL
-        Spaceplane).
+        Spaceplane). The longitudinal plant is the same for both at a wings-level reference (eq 17:
+        only the side force's Phi column differs, by cos(theta0)); the lateral gains differ.
     config : str
         Derivative table.
     """
-    from spaceplane.control.schedule import design_schedule
-    from spaceplane.dynamics.eom import vehicle_parameters
-
     reference = resolve_conditions(vehicle, reference, ascent)
     if schedule is None:
         schedule = design_schedule(vehicle, machs, step=1, reference=reference, config=config, gravity=gravity)
@@ -203,8 +206,6 @@ class SimulationResult:
 
     def history_csv(self) -> str:
         """The time histories as CSV text, header ``name [unit]``."""
-        from spaceplane.formatting import history_csv
-
         return history_csv(self.history, HISTORY_UNITS)
 
 
@@ -271,9 +272,6 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
     feedforward : {"reference", "initial"}
         Angle-of-attack offset of the Q controller (see :func:`simulate_ascent`).
     """
-    from spaceplane.environment.turbulence import load_turbulence_table
-    from spaceplane.trajectory import fly_ascent
-
     if turbulence not in GUST_MODES:
         raise SpaceplaneError(f"unknown turbulence model {turbulence!r}; use one of {', '.join(GUST_MODES)}")
     if not dt > 0 or not record_dt > 0:
@@ -349,8 +347,6 @@ def gust_arrays(setup: Setup, rngs) -> tuple[np.ndarray, np.ndarray, float]:
     rngs : sequence of numpy.random.Generator
         One per run.
     """
-    from spaceplane.environment.turbulence import SpectralGustField
-
     R = len(rngs)
     if setup.turbulence == "paper":
         n = int(setup.distance_m / setup.cell_m) + 2

@@ -13,10 +13,9 @@ from spaceplane.environment.atmosphere import ATMOSPHERES
 from spaceplane.errors import VehicleFileError
 from spaceplane.mach_table import MachTable
 from spaceplane.propulsion import RationalFactor, SeparableRationalEngine
-from spaceplane.io.toml import Table, decode_utf8, parse_toml, read_bytes_limited
-from spaceplane.vehicles.model import (
-    DEFAULT_ACTUATORS, DERIVATIVE_NAMES, SURFACES, Actuator, AscentSpec, Environment, Geometry, MassProperties,
-    Vehicle)
+from spaceplane.io.toml import Table, _did_you_mean, decode_utf8, parse_toml, read_bytes_limited
+from spaceplane.vehicles.model import (DEFAULT_ACTUATORS, DERIVATIVE_NAMES, SURFACES, Actuator, AscentSpec, Environment,
+                                       Geometry, MassProperties, Vehicle, inertia_tensor)
 
 SCHEMA_VERSION = 1
 EMBEDDED = {"nal-spaceplane": "nal_spaceplane.toml",
@@ -83,8 +82,8 @@ def load_vehicle(name_or_path="nal-spaceplane") -> Vehicle:
         Embedded name (``"nal-spaceplane"``, ``"navion"``, ...) or a TOML file path.
     """
     path = resolve_vehicle_path(name_or_path)
-    raw = read_bytes_limited(path)  # once: the hash is of the bytes parsed
-    data = parse_toml(decode_utf8(raw, path), path)
+    raw = read_bytes_limited(path, VehicleFileError)  # once: the hash is of the bytes parsed
+    data = parse_toml(decode_utf8(raw, path, VehicleFileError), path, VehicleFileError)
     digest = hashlib.sha256(raw).hexdigest()
     return vehicle_from_dict(data, file=path.name, path=path, sha256=digest)
 
@@ -103,7 +102,7 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     sha256 : str
         Hash of the file, for provenance.
     """
-    root = Table(data, file)
+    root = Table(data, file, error=VehicleFileError)
     version = root.integer("schema_version")
     if version != SCHEMA_VERSION:
         raise root.error("schema_version", f"unsupported version {version}; this program reads {SCHEMA_VERSION}")
@@ -266,7 +265,6 @@ def _read_reference_conditions(t: Table, mass: MassProperties) -> MachTable:
     if meta["inertia_axes"] == "stability" and not have:
         raise t.error("inertia_axes", "is 'stability' but the table has no moments of inertia (Ixx_kgm2, "
                                       "Iyy_kgm2, Izz_kgm2); [mass] is in body axes")
-    from spaceplane.vehicles.model import inertia_tensor
 
     cols = table.columns
     n = len(table.mach)
@@ -293,8 +291,6 @@ def _read_actuators(t: Table | None) -> dict:
         if name == "source":
             continue
         if name not in SURFACES:
-            from spaceplane.io.toml import _did_you_mean
-
             raise t.error(name, f"unknown control surface{_did_you_mean(name, list(SURFACES))} "
                                 f"(have {', '.join(SURFACES)})")
         s = t.table(name)
