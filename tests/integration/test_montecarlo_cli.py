@@ -167,7 +167,7 @@ def test_existing_scheduler_through_the_cli(cluster, reference, tmp_path):
 
 
 def test_unreachable_scheduler_is_one_line(capsys, monkeypatch):
-    monkeypatch.setattr("spaceplane.simulation.montecarlo.SCHEDULER_TIMEOUT", "1s")
+    monkeypatch.setattr("spaceplane.simulation.dask_cluster.SCHEDULER_TIMEOUT", "1s")
     assert main(["montecarlo", "--runs", "2", "--scheduler", "tcp://127.0.0.1:9"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("error: cannot reach the Dask scheduler at tcp://127.0.0.1:9")

@@ -25,7 +25,7 @@ COMMANDS = {
     "margins": ("spaceplane.cli.margins", "Stability margins of both designs with actuators and delay (beyond the paper)."),
     "qcontrol": ("spaceplane.cli.qcontrol", "Root loci and closed-loop poles of the dynamic-pressure controller (App. 3, Fig. A-6)."),
     "simulate": ("spaceplane.cli.simulate", "Simulate the augmented ascent in clear-air turbulence (§6, Fig. 14)."),
-    "montecarlo": ("spaceplane.cli.montecarlo", "Monte Carlo campaigns of the turbulent ascent, in-process or on Dask (§6)."),
+    "montecarlo": ("spaceplane.cli.montecarlo", "Monte Carlo campaigns of the turbulent ascent (§6 or 6-DOF), in-process or on Dask."),
     "report": ("spaceplane.cli.report", "Write the HTML report: every analysis beside the paper."),
     "vehicles": ("spaceplane.cli.vehicles", "List the embedded vehicles, or check a vehicle file."),
     "export": ("spaceplane.cli.export", "Write a vehicle for another tool: export jsbsim (a JSBSim aircraft folder)."),

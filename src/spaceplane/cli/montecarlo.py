@@ -1,9 +1,28 @@
-"""``spaceplane montecarlo``: Monte Carlo campaigns of the turbulent ascent (§6), local or on Dask."""
+"""``spaceplane montecarlo``: Monte Carlo campaigns of the turbulent ascent (§6, or 6-DOF), local or on Dask."""
+
+import contextlib
+import dataclasses
+import time
 
 import click
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from spaceplane.cli._common import json_option, out_option, seed_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope
+from spaceplane.cli.simulate import _severity
+from spaceplane.plots._style import save
+from spaceplane.plots.montecarlo import plot_histograms
+from spaceplane.simulation.campaign import Campaign, load_campaign
+from spaceplane.simulation.montecarlo import SIXDOF_JSON_COLUMNS, run_campaign
+from spaceplane.vehicles import load_vehicle
+
+#: the lines printed per statistic: summary column -> label
+LINES = {3: (("max_abs_elevator_deg", "max |elevator| [deg]"),
+             ("max_abs_q_deviation_percent", "max |Q - Q0| [% of Q0]")),
+         6: (("max_abs_elevator_deg", "max |elevator - trim| [deg]"), ("max_abs_aileron_deg", "max |aileron| [deg]"),
+             ("max_abs_rudder_deg", "max |rudder| [deg]"), ("max_abs_beta_deg", "max |beta| [deg]"),
+             ("max_abs_phi_deg", "max |Phi| [deg]"), ("max_abs_q_deviation_percent", "max |Q - Q0| [% of Q0]"))}
 
 
 @click.command("montecarlo")
@@ -15,6 +34,21 @@ from spaceplane.cli._envelope import conditions_for, echo_envelope
                    "embedded one: dispersed.")
 @click.option("--vehicle", "-v", default=None, metavar="NAME|PATH",
               help="Vehicle, overriding the campaign's [default: nal-spaceplane].")
+@click.option("--dof", type=click.Choice(["3", "6"]), default=None,
+              help="3: the paper's §6 simulation; 6: the nonlinear 6-DOF ascent with both loops, actuator limits "
+                   "and all-axis turbulence (as simulate --dof 6) [default: the campaign's, else 3].")
+@click.option("--gains", type=click.Choice(["step1", "step2"]), default=None,
+              help="--dof 6: the step-1 (pole placement) or step-2 (minimum-norm) gains K1-K6 "
+                   "[default: the campaign's, else step1].")
+@click.option("--turbulence", type=click.Choice(["paper", "dryden", "von-karman", "none"]), default=None,
+              help="Frozen gust of eq (34), a continuous MIL-F-8785C model, or none [default: the campaign's, "
+                   "else paper].")
+@click.option("--severity", default=None, metavar="light|moderate|severe|PROBABILITY",
+              help="Turbulence intensity: probability of exceedance 1e-2, 1e-3, 1e-5, or any from 1e-6 to 0.2 "
+                   "[default: the campaign's, else light].")
+@click.option("--earth", type=click.Choice(["flat", "spherical"]), default=None,
+              help="--dof 6: constant g and no curvature, or mu/r^2 and eq (39)'s V/R [default: the campaign's, "
+                   "else spherical].")
 @click.option("--workers", type=click.IntRange(1, 1024), default=None, metavar="W",
               help="Run on a local Dask cluster of W worker processes (127.0.0.1 only).")
 @click.option("--scheduler", default=None, metavar="ADDRESS", help="Run on an existing Dask scheduler.")
@@ -24,19 +58,16 @@ from spaceplane.cli._envelope import conditions_for, echo_envelope
 @click.option("--batch-size", type=click.IntRange(1, 100000), default=None, metavar="B",
               help="Runs per batch [default in-process: 64, 16 with --histories; on Dask: about 4 per worker thread]; results do not depend on it.")
 @json_option
-def command(runs, seed, campaign_file, vehicle, workers, scheduler, out_dir, resume, histories, batch_size, as_json):
+def command(runs, seed, campaign_file, vehicle, dof, gains, turbulence, severity, earth, workers, scheduler, out_dir,
+            resume, histories, batch_size, as_json):
     """Fly N ascents in turbulence with independent seeds and optional dispersions.
 
     Prints the fraction of stable runs and statistics (mean, p50, p95, p99, max, worst run and its
-    seed) of the largest elevator perturbation [deg] and dynamic-pressure deviation [% of Q0].
-    A run's seed reproduces it alone: ``spaceplane simulate --seed SEED`` (without dispersions).
+    seed) of the largest elevator perturbation [deg] and dynamic-pressure deviation [% of Q0]; with
+    --dof 6 also of the largest aileron, rudder, sideslip and bank [deg], and per surface the
+    fraction of the time at a position or rate limit. A run's seed reproduces it alone:
+    ``spaceplane simulate [--dof 6] --seed SEED`` (without dispersions).
     """
-    import dataclasses
-
-    from spaceplane.simulation.campaign import Campaign, load_campaign
-    from spaceplane.simulation.montecarlo import rich_progress, run_campaign, severity_label
-    from spaceplane.vehicles import load_vehicle
-
     if runs is not None and runs < 1:
         raise click.BadParameter("must be at least 1", param_hint="--runs")
     if seed is not None and seed < 0:
@@ -50,8 +81,13 @@ def command(runs, seed, campaign_file, vehicle, workers, scheduler, out_dir, res
     if (resume or histories) and not out_dir:
         raise click.BadParameter("needs --out DIR", param_hint="--resume" if resume else "--histories")
     campaign = load_campaign(campaign_file) if campaign_file else Campaign()
-    if vehicle is not None:
-        campaign = dataclasses.replace(campaign, vehicle=vehicle)
+    given = {"vehicle": vehicle, "dof": None if dof is None else int(dof), "gains": gains, "turbulence": turbulence,
+             "severity": None if severity is None else _severity(severity), "earth": earth}
+    campaign = dataclasses.replace(campaign, **{k: v for k, v in given.items() if v is not None})
+    if campaign.dof != 6:
+        for name in ("gains", "earth"):
+            if given[name] is not None:
+                raise click.BadParameter("applies to --dof 6 only", param_hint=f"--{name}")
     # the runs linearise about the default reference points (spaceplane.conditions): say which
     v = load_vehicle(campaign.vehicle)
     conditions = conditions_for(v)
@@ -59,31 +95,82 @@ def command(runs, seed, campaign_file, vehicle, workers, scheduler, out_dir, res
         result = run_campaign(campaign, runs=runs, seed=seed, out=out_dir, resume=resume, histories=histories,
                               batch_size=batch_size, workers=workers, scheduler=scheduler, progress=progress)
     if out_dir:
-        from spaceplane.plots._style import save
-        from spaceplane.plots.montecarlo import plot_histograms
-
-        for key, fig in plot_histograms(result).items():
+        columns = SIXDOF_JSON_COLUMNS if campaign.dof == 6 else None
+        for key, fig in plot_histograms(result, columns).items():
             save(fig, f"{out_dir}/figures/{key}.png")
     for part, why in result.repaired:
         click.echo(f"warning: damaged part {part} ({why}) was removed and its runs flown again", err=True)
     s = result.summary()
     if as_json:
+        six = {"dof": 6, "gains": campaign.gains, "earth": campaign.earth} if campaign.dof == 6 else {"dof": 3}
         echo_envelope(v, s, conditions=conditions, options={
             "runs": s["runs"], "seed": s["seed"], "vehicle": campaign.vehicle, "campaign": campaign.name,
             "turbulence": campaign.turbulence, "severity": campaign.severity, "feedforward": campaign.feedforward,
-            "dt_s": campaign.dt_s,
+            "dt_s": campaign.dt_s, **six,
             "dispersions": [getattr(d, "name", str(d)) for d in campaign.dispersions]})
         return
     where = f"{workers} local Dask workers" if workers else (f"Dask scheduler {scheduler}" if scheduler else "in-process")
-    click.echo(f"{campaign.name}: {s['runs']} runs, seed {s['seed']}, turbulence {campaign.turbulence} "
+    model = (f"6-DOF (gains {campaign.gains}, earth {campaign.earth}), " if campaign.dof == 6 else "")
+    click.echo(f"{campaign.name}: {s['runs']} runs, seed {s['seed']}, {model}turbulence {campaign.turbulence} "
                f"({severity_label(campaign.severity)}), {len(campaign.dispersions)} dispersion(s), {where}")
     click.echo(f"  stable: {s['stable_fraction'] * 100:.1f} % of the runs")
-    for key, label in (("max_abs_elevator_deg", "max |elevator| [deg]"),
-                       ("max_abs_q_deviation_percent", "max |Q - Q0| [% of Q0]")):
+    for key, label in LINES[campaign.dof]:
         st = s[key]
-        click.echo(f"  {label:24s} mean {st['mean']:.4g}  p50 {st['p50']:.4g}  p95 {st['p95']:.4g}  "
+        width = 24 if campaign.dof == 3 else 28
+        click.echo(f"  {label:{width}s} mean {st['mean']:.4g}  p50 {st['p50']:.4g}  p95 {st['p95']:.4g}  "
                    f"p99 {st['p99']:.4g}  max {st['max']:.4g} (run {st['worst_run']}, seed {st['worst_seed']})")
+    if campaign.dof == 6:
+        sat = s["saturated_fraction"]
+        click.echo("  time at a limit (mean over the runs; runs that reach it): " + ", ".join(
+            f"{k} {100 * f['mean']:.2f} % ({100 * f['runs_saturated']:.0f} %)" for k, f in sat.items()))
     rate = s["runs_per_second"]
     click.echo(f"  {result.runs_simulated} runs flown now" + (f", {rate:.1f} runs/s" if rate else ""))
     if out_dir:
         click.echo(f"  results in {out_dir}/ (summary/*.parquet, manifest.json, summary.json, figures/)")
+
+
+def rich_progress(total_hint: int | None = None):
+    """A context manager yielding a ``progress(done, total)`` callback that draws a rich bar on stderr.
+
+    Parameters
+    ----------
+    total_hint : int, optional
+        The expected number of runs, until the first callback says.
+    """
+    @contextlib.contextmanager
+    def manager():
+        console = Console(stderr=True)
+        if not console.is_terminal:  # no bar in a log or a pipe: stderr keeps only warnings and errors
+            yield lambda done, total: None
+            return
+        bar = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+                       TimeElapsedColumn(), TimeRemainingColumn(), console=console, transient=False)
+        task = bar.add_task("runs", total=total_hint, rate="")
+        start = {"t": None, "n0": 0}
+
+        def update(done, total):
+            now = time.perf_counter()
+            if start["t"] is None:  # the bar appears with the first batch, not while the setup is built
+                start["t"], start["n0"] = now, done
+                bar.start()
+            dt = now - start["t"]
+            rate = f"{(done - start['n0']) / dt:.1f} runs/s" if dt > 0 and done > start["n0"] else ""
+            bar.update(task, completed=done, total=total, rate=rate)
+
+        try:
+            yield update
+        finally:
+            if start["t"] is not None:
+                bar.stop()
+
+    return manager()
+
+
+def severity_label(severity) -> str:
+    """'light' or '0.1' for the report and messages.
+
+    Parameters
+    ----------
+    severity : str or float
+    """
+    return severity if isinstance(severity, str) else f"{severity:g}"

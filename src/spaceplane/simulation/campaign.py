@@ -17,6 +17,9 @@ A campaign file, every key optional (the defaults are shown)::
     feedforward = "reference"        # reference | initial (see simulate_ascent)
     dt_s = 0.04
     record_dt_s = 0.1
+    dof = 3                          # 3: the §6 simulation; 6: the 6-DOF closed-loop ascent (--dof)
+    gains = "step1"                  # dof 6: step1 | step2 (K1-K6)
+    earth = "spherical"              # dof 6: flat | spherical
 
     [dispersions.mass]               # one table per dispersed quantity (see TARGETS)
     distribution = "normal"          # normal | uniform | lognormal | triangular | constant
@@ -25,7 +28,8 @@ A campaign file, every key optional (the defaults are shown)::
     min = 0.95                       # optional clip of the sampled factor
     max = 1.05
 
-Every dispersion is a multiplicative factor on a nominal quantity (nominal 1). The distributions
+Every dispersion is a multiplicative factor on a nominal quantity (nominal 1; a 6-DOF campaign
+disperses only :data:`~spaceplane.simulation.dispersions.SIXDOF_TARGETS`). The distributions
 and their parameters (in factor units):
 
 ========== =========================== ===================================================
@@ -50,101 +54,30 @@ neither the gusts nor the other dispersions of a run (common random numbers).
 from __future__ import annotations
 
 import hashlib
-import math
-import zlib
+import json
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from spaceplane.environment.turbulence import load_turbulence_table
 from spaceplane.errors import CampaignFileError, VehicleFileError
+from spaceplane.io.toml import Table, _did_you_mean, parse_toml, read_utf8
 from spaceplane.simulation.ascent import DEFAULT_DT_S
-from spaceplane.simulation.seeds import run_seed  # noqa: F401  (part of this module's API)
-from spaceplane.io.toml import Table, parse_toml, read_utf8
+# the dispersions and the run seeds are part of this module's API (campaign.TARGETS, campaign.run_seed, ...)
+from spaceplane.simulation.dispersions import (  # noqa: F401
+    DISTRIBUTIONS, SIXDOF_TARGETS, STATES, TARGETS, Dispersion, draw_factors)
+from spaceplane.simulation.seeds import run_seed  # noqa: F401
+from spaceplane.vehicles.loader import EMBEDDED as EMBEDDED_VEHICLES
 
 SCHEMA_VERSION = 1
-STATES = ("alpha", "q", "u", "theta")
-
-#: Dispersion targets -> what the factor multiplies.
-TARGETS = {
-    "derivatives": "the whole linear plant: A, the elevator column b and the turbulence column c of eq (35)",
-    **{f"A_{r}_{c}": f"the entry d({r})/d({c}) of A in eq (35)" for r in STATES for c in STATES},
-    **{f"b_{r}": f"the {r} entry of the elevator column b of eq (35)" for r in STATES},
-    "mass": "the initial mass (and the initial thrust, which holds the initial condition)",
-    "thrust": "the maximum thrust T(h, M)",
-    "drag": "the drag coefficient C_D of the polar",
-    "gains": "both step-1 feedback gains K1, K2 of eq (22)",
-    "q_gains": "the dynamic-pressure controller gains K(M) of eq (33)",
-}
-
-#: distribution -> (required parameters, optional parameters with defaults)
-DISTRIBUTIONS = {
-    "normal": (("std",), {"mean": 1.0}),
-    "uniform": (("low", "high"), {}),
-    "lognormal": (("sigma",), {"median": 1.0}),
-    "triangular": (("low", "mode", "high"), {}),
-    "constant": (("value",), {}),
-}
 TURBULENCE_MODELS = ("paper", "dryden", "von-karman", "none")
 SEVERITIES = ("light", "moderate", "severe")
 FEEDFORWARDS = ("reference", "initial")
-
-
-@dataclass(frozen=True)
-class Dispersion:
-    """One named dispersion: a distribution of a multiplicative factor.
-
-    Attributes
-    ----------
-    name : str
-        The target (a key of :data:`TARGETS`).
-    distribution : str
-        A key of :data:`DISTRIBUTIONS`.
-    params : tuple of (str, float)
-        The distribution's parameters.
-    clip : tuple (float or None, float or None)
-        Optional bounds of the sampled factor.
-    """
-
-    name: str
-    distribution: str
-    params: tuple
-    clip: tuple = (None, None)
-
-    def sample(self, rng: np.random.Generator) -> float:
-        """One factor drawn from ``rng`` (one draw for every distribution but ``constant``).
-
-        Parameters
-        ----------
-        rng : numpy.random.Generator
-            The dispersion's own stream of the run.
-        """
-        p = dict(self.params)
-        d = self.distribution
-        if d == "normal":
-            x = rng.normal(p["mean"], p["std"])
-        elif d == "uniform":
-            x = rng.uniform(p["low"], p["high"])
-        elif d == "lognormal":
-            x = p["median"] * math.exp(p["sigma"] * rng.standard_normal())
-        elif d == "triangular":
-            x = rng.triangular(p["low"], p["mode"], p["high"]) if p["high"] > p["low"] else p["mode"]
-        else:
-            x = p["value"]
-        lo, hi = self.clip
-        if lo is not None:
-            x = max(x, lo)
-        if hi is not None:
-            x = min(x, hi)
-        return float(x)
-
-    def to_dict(self) -> dict:
-        out = {"distribution": self.distribution, **dict(self.params)}
-        if self.clip[0] is not None:
-            out["min"] = self.clip[0]
-        if self.clip[1] is not None:
-            out["max"] = self.clip[1]
-        return out
+DOFS = (3, 6)
+GAINS = ("step1", "step2")
+EARTHS = ("flat", "spherical")
 
 
 @dataclass(frozen=True)
@@ -162,6 +95,12 @@ class Campaign:
     severity : str or float
     feedforward : str
     dt_s, record_dt_s : float
+    dof : {3, 6}
+        The §6 simulation or the 6-DOF closed-loop ascent (issue 15).
+    gains : {"step1", "step2"}
+        ``dof = 6``: the step-1 or step-2 gains K1-K6.
+    earth : {"flat", "spherical"}
+        ``dof = 6``: constant g and no curvature, or mu/r^2 and eq (39)'s V/R.
     dispersions : tuple of Dispersion
         In the canonical order of :data:`TARGETS`.
     text : str
@@ -180,6 +119,9 @@ class Campaign:
     feedforward: str = "reference"
     dt_s: float = DEFAULT_DT_S
     record_dt_s: float = 0.1
+    dof: int = 3
+    gains: str = "step1"
+    earth: str = "spherical"
     dispersions: tuple = ()
     text: str = ""
     file: str = ""
@@ -187,8 +129,6 @@ class Campaign:
     @property
     def sha256(self) -> str:
         """SHA-256 of the campaign file's content (of the canonical spec for a campaign built in code)."""
-        import json
-
         data = self.text if self.text else json.dumps(self.spec(), sort_keys=True)
         return hashlib.sha256(data.encode("utf-8")).hexdigest()
 
@@ -197,7 +137,9 @@ class Campaign:
         return {"name": self.name, "vehicle": self.vehicle, "turbulence": self.turbulence,
                 "severity": self.severity, "feedforward": self.feedforward, "dt_s": self.dt_s,
                 "record_dt_s": self.record_dt_s,
-                "dispersions": {d.name: d.to_dict() for d in self.dispersions}}
+                "dispersions": {d.name: d.to_dict() for d in self.dispersions},
+                # a 6-DOF campaign only: a §6 campaign's spec (and hash) is what it was before 6-DOF campaigns
+                **({"dof": 6, "gains": self.gains, "earth": self.earth} if int(self.dof) == 6 else {})}
 
     def sample(self, seeds) -> dict[str, np.ndarray]:
         """Dispersion factors for the runs of the given run seeds: name -> (R,) array.
@@ -207,12 +149,7 @@ class Campaign:
         seeds : sequence of int
             Run seeds (one per run).
         """
-        out = {}
-        for d in self.dispersions:
-            key = zlib.crc32(d.name.encode("ascii"))
-            out[d.name] = np.array([d.sample(np.random.default_rng(np.random.SeedSequence(int(s), spawn_key=(key,))))
-                                    for s in seeds], dtype=float)
-        return out
+        return draw_factors(self.dispersions, seeds)
 
 
 #: campaigns shipped with the package: name -> file in ``spaceplane/data``
@@ -233,8 +170,6 @@ def load_campaign(path) -> Campaign:
         One line ``FILE: key.path: problem``.
     """
     if str(path) in EMBEDDED:
-        from importlib import resources
-
         path = Path(str(resources.files("spaceplane.data").joinpath(EMBEDDED[str(path)])))
     path = Path(path)
     text = read_utf8(path, CampaignFileError)
@@ -272,9 +207,7 @@ def _parse(data, name, text, file, base) -> Campaign:
         kw["name"] = c.string("name", "default")
         kw["description"] = c.string("description", "")
         vehicle = c.string("vehicle", "nal-spaceplane")
-        from spaceplane.vehicles.loader import EMBEDDED
-
-        if vehicle not in EMBEDDED and base is not None and not Path(vehicle).is_absolute():
+        if vehicle not in EMBEDDED_VEHICLES and base is not None and not Path(vehicle).is_absolute():
             vehicle = str((Path(base) / vehicle).resolve())
         kw["vehicle"] = vehicle
         runs = c.integer("runs", 100, maximum=10**12)
@@ -290,8 +223,6 @@ def _parse(data, name, text, file, base) -> Campaign:
     if s is not None:
         kw["turbulence"] = s.string("turbulence", "paper", choices=TURBULENCE_MODELS)
         if s.has("severity") and not isinstance(s._data["severity"], str):
-            from spaceplane.environment.turbulence import load_turbulence_table
-
             probs = load_turbulence_table().probability
             kw["severity"] = s.number("severity", minimum=float(np.min(probs)), maximum=float(np.max(probs)))
         else:
@@ -300,18 +231,26 @@ def _parse(data, name, text, file, base) -> Campaign:
         # 1 ms at least: a campaign of 1e-9 s steps would run for hours (the CLI's --dt bound)
         kw["dt_s"] = s.number("dt_s", DEFAULT_DT_S, positive=True, minimum=1e-3, maximum=1.0)
         kw["record_dt_s"] = s.number("record_dt_s", 0.1, positive=True)
+        kw["dof"] = s.integer("dof", 3)
+        if kw["dof"] not in DOFS:
+            raise s.error("dof", f"must be 3 or 6, got {kw['dof']}")
+        kw["gains"] = s.string("gains", "step1", choices=GAINS)
+        kw["earth"] = s.string("earth", "spherical", choices=EARTHS)
         s.finish()
     d = root.table("dispersions", optional=True)
     found = {}
     if d is not None:
         for target in d._data:
             if target not in TARGETS:
-                from spaceplane.io.toml import _did_you_mean
-
                 raise d.error(target, f"unknown dispersion target{_did_you_mean(target, list(TARGETS))}; "
                                       "see spaceplane.simulation.campaign.TARGETS")
             found[target] = _dispersion(d.table(target), target)
         d.finish()
+    if kw.get("dof") == 6:
+        for target in found:
+            if target not in SIXDOF_TARGETS:
+                raise d.error(target, f"a 6-DOF campaign (simulation.dof = 6) cannot disperse it; it disperses "
+                                      f"{', '.join(SIXDOF_TARGETS)}")
     kw["dispersions"] = tuple(found[t] for t in TARGETS if t in found)
     root.finish()
     return Campaign(text=text, file=str(file), **kw)

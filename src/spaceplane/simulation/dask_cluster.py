@@ -1,0 +1,128 @@
+"""The Dask side of a Monte Carlo campaign: the client, and the batches submitted to it.
+
+A campaign runs on a given client, on an existing scheduler (``tcp://HOST:PORT``), or on a local
+cluster of worker processes listening on 127.0.0.1 only (no dashboard). Each task is one batch
+(:func:`spaceplane.simulation.campaign_batch.batch_task`) described by plain data; the client alone
+writes the results, in the order the batches finish (a run's result does not depend on it).
+
+``distributed`` is imported where a cluster is used, not at the top: it takes about 1.8 s to import
+(measured on the project machine), which every in-process campaign and the report would pay.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import time
+
+from spaceplane.errors import SpaceplaneError, one_line
+from spaceplane.simulation.campaign_batch import batch_task
+
+SCHEDULER_TIMEOUT = "10s"  # connecting to an existing Dask scheduler
+#: Schemes of a Dask scheduler address that spaceplane can connect with (TLS needs a security
+#: configuration and UCX a UCX build, neither of which is passed through).
+SCHEDULER_SCHEMES = ("tcp",)
+
+
+def check_scheduler_address(address: str) -> None:
+    """Refuse a scheduler address spaceplane cannot connect with, before anything is created.
+
+    Parameters
+    ----------
+    address : str
+        ``tcp://host:port`` or ``host:port``.
+    """
+    scheme, sep, rest = str(address).partition("://")
+    if not sep:
+        scheme, rest = "tcp", str(address)
+    if scheme not in SCHEDULER_SCHEMES:
+        raise SpaceplaneError(f"scheduler {address}: the {scheme}:// protocol is not supported (TLS and UCX need "
+                              f"settings spaceplane does not pass); use tcp://HOST:PORT")
+    host, _, port = rest.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise SpaceplaneError(f"scheduler {address}: expected tcp://HOST:PORT")
+
+
+@contextlib.contextmanager
+def dask_client(workers, scheduler, client):
+    """A Dask client: the given one, one to ``scheduler``, or a new local cluster on loopback.
+
+    Parameters
+    ----------
+    workers : int or None
+        Worker processes of a new local cluster.
+    scheduler : str or None
+        Address of an existing scheduler.
+    client : distributed.Client or None
+        An existing client, used as is.
+
+    Yields
+    ------
+    (client, threads)
+        The client and the numba threads per worker (None: the workers' own setting).
+    """
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:  # pragma: no cover - optional dependency
+        raise SpaceplaneError("Dask campaigns need dask[distributed]: pip install 'spaceplane[montecarlo]'") from None
+    if client is not None:
+        yield client, None
+        return
+    if scheduler is not None:
+        try:
+            cl = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            raise SpaceplaneError(f"cannot reach the Dask scheduler at {scheduler}: {one_line(exc)}") from None
+        with cl:
+            yield cl, None
+        return
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    with contextlib.ExitStack() as stack:
+        # Processes on loopback only: scheduler, nannies and workers listen on 127.0.0.1, no dashboard.
+        cluster = stack.enter_context(LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+            scheduler_port=0, silence_logs=logging.ERROR,
+            worker_dashboard_address=None))
+        cl = stack.enter_context(Client(cluster))
+        yield cl, threads
+
+
+def run_on_dask(client, spec, todo, seeds, factors, batches, histories, threads, finish, n_done) -> tuple[int, float]:
+    """Submit the batches, hand each finished one to ``finish``; return (runs done, busy seconds).
+
+    Parameters
+    ----------
+    client : distributed.Client
+    spec : RunSpec
+    todo, seeds : array of int
+        The runs to fly and their seeds.
+    factors : dict
+        Dispersion name -> factors of the runs ``todo``.
+    batches : list of slice
+        Into ``todo``.
+    histories : bool
+    threads : int or None
+        Numba threads per worker.
+    finish : callable
+        ``finish(summary, histories, n_done)`` after each batch.
+    n_done : int
+        Runs already done.
+    """
+    from distributed import as_completed
+
+    token = f"{spec.vehicle_sha256[:8]}-{os.getpid()}-{time.monotonic_ns()}"
+    futures = []
+    for sl in batches:
+        fut = client.submit(batch_task, spec, todo[sl], seeds[sl], {k: v[sl] for k, v in factors.items()},
+                            histories, threads, key=f"spaceplane-montecarlo-{token}-{int(todo[sl.start])}",
+                            pure=False, retries=2)
+        futures.append(fut)
+    busy = 0.0
+    for fut in as_completed(futures):
+        s, h, dt = fut.result()
+        busy += dt
+        n_done += s["run"].size
+        finish(s, h, n_done)
+        fut.release()
+    return n_done, busy

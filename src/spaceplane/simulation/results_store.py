@@ -1,0 +1,300 @@
+"""The results store of a Monte Carlo campaign: a folder of Parquet parts, written incrementally.
+
+::
+
+    OUT/manifest.json                     the campaign, its seeds and provenance (also in every part)
+    OUT/summary/part-FIRST-COUNT.parquet  one row per run (SUMMARY_UNITS, or SIXDOF_SUMMARY_UNITS)
+    OUT/histories/part-....parquet        with histories: one row per recorded step and run
+    OUT/summary.json                      the statistics (CampaignResult.summary), at the end
+
+Each part is written to a temporary name, then renamed; its schema carries the units (field
+metadata ``unit``) and the provenance (schema metadata ``spaceplane``: package version, campaign
+file content and SHA-256, campaign seed, vehicle, the simulation's degrees of freedom and options).
+One writer per folder (``.lock``). A campaign stopped, even by SIGKILL, resumes: the runs already in
+``summary/`` are kept, damaged parts removed, and a folder of a different campaign (other file,
+seed, vehicle or options) is refused (:class:`~spaceplane.errors.CampaignFileError`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import json
+import os
+import platform
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from spaceplane import __version__
+from spaceplane.errors import CampaignFileError, SpaceplaneError, one_line
+from spaceplane.io.atomic import pid_alive, write_text_atomic
+from spaceplane.simulation.ascent import HISTORY_UNITS
+from spaceplane.simulation.sixdof_ascent import HISTORY_UNITS as SIXDOF_HISTORY_UNITS
+
+try:  # optional dependency (spaceplane[montecarlo]); check_resources refuses --out without it
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.dataset as ds
+    import pyarrow.parquet as pq
+except ImportError:  # pragma: no cover - optional dependency
+    pa = pc = ds = pq = None
+
+FORMAT = "spaceplane-montecarlo/1"
+#: columns of the per-run summary -> unit
+SUMMARY_UNITS = {
+    "run": "1", "seed": "1", "final_time_s": "s", "final_mach": "1", "max_abs_elevator_deg": "deg",
+    "max_abs_q_deviation_percent": "% of Q0", "max_abs_alpha_turb_deg": "deg", "max_abs_d_alpha_deg": "deg",
+    "completed": "bool", "stable": "bool",
+}
+SUMMARY_DESCRIPTIONS = {
+    "run": "run index in the campaign",
+    "seed": "the run's seed: numpy.random.default_rng(seed) draws its gusts (spaceplane simulate --seed)",
+    "final_time_s": "time at which the final Mach number is reached (or the run stopped)",
+    "final_mach": "Mach number at the end of the run",
+    "max_abs_elevator_deg": "largest elevator perturbation |d_delta_e| (eq 22)",
+    "max_abs_q_deviation_percent": "largest dynamic-pressure deviation |Q - Q0| / Q0",
+    "max_abs_alpha_turb_deg": "largest disturbing angle of attack |alpha_turb| (eq 34)",
+    "max_abs_d_alpha_deg": "largest angle-of-attack perturbation |d_alpha|",
+    "completed": "reached the final Mach number with bounded perturbations",
+    "stable": "completed, and the run's (dispersed) closed loop is stable at every design point",
+}
+#: columns of the per-run summary of a 6-DOF campaign (``dof = 6``) -> unit
+SIXDOF_SUMMARY_UNITS = {
+    "run": "1", "seed": "1", "final_time_s": "s", "final_mach": "1", "max_abs_elevator_deg": "deg",
+    "max_abs_aileron_deg": "deg", "max_abs_rudder_deg": "deg", "max_abs_beta_deg": "deg", "max_abs_phi_deg": "deg",
+    "max_abs_q_deviation_percent": "% of Q0", "saturated_elevator": "1", "saturated_aileron": "1",
+    "saturated_rudder": "1", "completed": "bool", "stable": "bool",
+}
+SIXDOF_SUMMARY_DESCRIPTIONS = {
+    **{k: SUMMARY_DESCRIPTIONS[k] for k in ("run", "seed", "final_time_s", "final_mach",
+                                            "max_abs_q_deviation_percent")},
+    "seed": "the run's seed: numpy.random.default_rng(seed) draws its gusts (spaceplane simulate --dof 6 --seed)",
+    "max_abs_elevator_deg": "largest elevator deflection about its trim |delta_e - delta_e,trim|",
+    "max_abs_aileron_deg": "largest aileron deflection |delta_a|",
+    "max_abs_rudder_deg": "largest rudder deflection |delta_r|",
+    "max_abs_beta_deg": "largest sideslip angle |beta|",
+    "max_abs_phi_deg": "largest bank angle |Phi|",
+    "saturated_elevator": "fraction of the time the elevator is at its position or rate limit",
+    "saturated_aileron": "fraction of the time the aileron is at its position or rate limit",
+    "saturated_rudder": "fraction of the time the rudder is at its position or rate limit",
+    "completed": "reached the final Mach number with bounded angles and rates",
+    "stable": "completed (the 6-DOF run's stability verdict, as spaceplane simulate --dof 6)",
+}
+
+
+def summary_columns(dof: int) -> tuple[dict, dict]:
+    """(units, descriptions) of the per-run summary of a campaign of ``dof`` degrees of freedom.
+
+    Parameters
+    ----------
+    dof : {3, 6}
+    """
+    return (SIXDOF_SUMMARY_UNITS, SIXDOF_SUMMARY_DESCRIPTIONS) if int(dof) == 6 else \
+        (SUMMARY_UNITS, SUMMARY_DESCRIPTIONS)
+
+
+def provenance(campaign, seed: int, runs: int, spec, histories: bool) -> dict:
+    """The manifest of a campaign (``campaign``: a Campaign, ``spec``: its RunSpec)."""
+    versions = {"numpy": np.__version__, "numba": numba.__version__, "python": platform.python_version()}
+    if pa is not None:
+        versions["pyarrow"] = pa.__version__
+    return {
+        "format": FORMAT, "package": "spaceplane", "version": __version__,
+        "campaign_name": campaign.name, "campaign_file": campaign.file, "campaign_sha256": campaign.sha256,
+        "campaign_text": campaign.text, "campaign_spec": campaign.spec(), "campaign_seed": int(seed),
+        "runs": int(runs), "histories": bool(histories),
+        "run_seed": "seed of run i = SeedSequence(campaign_seed, spawn_key=(i,)).generate_state(1, uint64)[0] >> 1; "
+                    "its gusts from numpy.random.default_rng(seed), dispersion NAME from "
+                    "default_rng(SeedSequence(seed, spawn_key=(crc32(NAME),)))",
+        "vehicle_file": spec.vehicle_file, "vehicle_sha256": spec.vehicle_sha256,
+        "turbulence": spec.turbulence, "severity": spec.severity, "feedforward": spec.feedforward,
+        "dt_s": spec.dt_s, "record_dt_s": spec.record_dt_s, "dof": int(spec.dof), "gains": spec.gains,
+        "earth": spec.earth, "versions": versions,
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def _identity(prov: dict) -> dict:
+    """What must match for a resume: everything but the run count and the dates."""
+    keep = ("format", "campaign_sha256", "campaign_spec", "campaign_seed", "histories", "vehicle_sha256",
+            "turbulence", "severity", "feedforward", "dt_s", "record_dt_s", "dof", "gains", "earth")
+    missing = {"dof": 3}  # a manifest written before 6-DOF campaigns: the §6 simulation, no gains or earth
+    return {k: prov.get(k, missing.get(k)) for k in keep}
+
+
+def _arrow_table(columns: dict, units: dict, descriptions: dict, prov: dict):
+    fields, arrays = [], []
+    for name, values in columns.items():
+        arr = pa.array(np.asarray(values))
+        unit = units.get(name, "1" if name.startswith("factor_") else "")
+        desc = descriptions.get(name, f"dispersion factor of {name[7:]} (nominal 1)" if name.startswith("factor_") else "")
+        fields.append(pa.field(name, arr.type, metadata={"unit": unit, "description": desc}))
+        arrays.append(arr)
+    schema = pa.schema(fields, metadata={"spaceplane": json.dumps(prov)})
+    return pa.Table.from_arrays(arrays, schema=schema)
+
+
+def _write_parquet_atomic(table, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        pq.write_table(table, tmp, compression="zstd")
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+class Dataset:
+    """The output folder: manifest, summary parts, history parts (single writer: the client)."""
+
+    def __init__(self, out, prov: dict, *, resume: bool):
+        self.out = Path(out)
+        self.prov = prov
+        dof = int(prov.get("dof", 3))
+        self.units, self.descriptions = summary_columns(dof)
+        self.history_units = SIXDOF_HISTORY_UNITS if dof == 6 else HISTORY_UNITS
+        manifest = self.out / "manifest.json"
+        self.summary_dir = self.out / "summary"
+        self.hist_dir = self.out / "histories"
+        if manifest.exists():
+            if not resume:
+                raise CampaignFileError(f"{self.out}: already holds a campaign; use --resume to continue it "
+                                        "or another --out folder")
+            try:
+                old = json.loads(manifest.read_text(encoding="utf-8"))
+            except (OSError, ValueError) as exc:
+                raise CampaignFileError(f"{manifest}: unreadable manifest: {exc}") from None
+            if _identity(old) != _identity(prov):
+                diff = sorted(k for k, v in _identity(prov).items() if _identity(old).get(k) != v)
+                raise CampaignFileError(f"{self.out}: holds a different campaign (differs in {', '.join(diff)}); "
+                                        "resume with the same campaign file, seed and options")
+            prov["runs"] = max(int(old.get("runs", 0)), prov["runs"])
+            if "created" in old:  # the campaign's creation time survives a resume
+                prov["created"] = old["created"]
+        elif self.summary_dir.exists() and any(self.summary_dir.glob("part-*.parquet")):
+            raise CampaignFileError(f"{self.out}: has result parts but no manifest.json; use another --out folder")
+        # Every check before the first write: a damaged part is found here, not half-way.
+        self.damaged = self._damaged_parts()
+        self.out.mkdir(parents=True, exist_ok=True)
+        self._lock()
+        for part, _ in self.damaged:  # its runs are flown again (each run's seed reproduces it exactly)
+            part.unlink(missing_ok=True)
+            (self.hist_dir / part.name).unlink(missing_ok=True)
+        write_text_atomic(manifest, json.dumps(prov, indent=2) + "\n")
+        self._clean()
+
+    def _damaged_parts(self) -> list[tuple[Path, str]]:
+        """Summary parts that cannot be read back whole (truncated, not Parquet, wrong columns), with why."""
+        damaged = []
+        for part in self.parts():
+            try:
+                pq.read_table(part, columns=list(self.units))
+            except Exception as exc:  # noqa: BLE001 - pyarrow raises ArrowInvalid, OSError, KeyError, ...
+                text = str(exc).strip()
+                damaged.append((part, one_line(text.splitlines()[0]) if text else type(exc).__name__))
+        return damaged
+
+    def _lock(self) -> None:
+        """One writer per folder: ``.lock`` holds the writer's pid; a dead writer's lock is taken over."""
+        lock = self.out / ".lock"
+        for _ in range(2):
+            try:
+                fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                try:
+                    pid = int(lock.read_text(encoding="ascii").strip() or 0)
+                except (OSError, ValueError):
+                    pid = 0
+                if pid and pid != os.getpid() and pid_alive(pid):
+                    raise CampaignFileError(f"{self.out}: another process (pid {pid}) is writing this campaign") from None
+                lock.unlink(missing_ok=True)  # left by a killed writer
+                continue
+            with os.fdopen(fd, "w", encoding="ascii") as fh:
+                fh.write(str(os.getpid()))
+            self._lock_path = lock
+            return
+        raise CampaignFileError(f"{self.out}: cannot take the lock {lock}")
+
+    def close(self) -> None:
+        lock = getattr(self, "_lock_path", None)
+        if lock is not None:
+            with contextlib.suppress(OSError):
+                if lock.read_text(encoding="ascii").strip() == str(os.getpid()):
+                    lock.unlink()
+            self._lock_path = None
+
+    def _clean(self) -> None:
+        """Remove temporaries of a killed writer and history parts whose summary part is missing."""
+        for d in (self.summary_dir, self.hist_dir):
+            if d.exists():
+                for tmp in d.glob(".part-*.tmp"):
+                    tmp.unlink(missing_ok=True)
+        if self.hist_dir.exists():
+            for part in self.hist_dir.glob("part-*.parquet"):
+                if not (self.summary_dir / part.name).exists():
+                    part.unlink()
+
+    def done(self) -> np.ndarray:
+        """Run indices already on disk (checked unique)."""
+        runs = [pq.read_table(p, columns=["run"]).column("run").to_numpy() for p in self.parts()]
+        done = np.concatenate(runs) if runs else np.zeros(0, dtype=np.int64)
+        if np.unique(done).size != done.size:
+            raise CampaignFileError(f"{self.summary_dir}: a run appears in two part files")
+        return done
+
+    def parts(self) -> list[Path]:
+        return sorted(self.summary_dir.glob("part-*.parquet")) if self.summary_dir.exists() else []
+
+    def write(self, summary: dict, hist: dict | None) -> None:
+        runs = summary["run"]
+        name = f"part-{int(runs[0]):09d}-{runs.size:06d}.parquet"
+        prov = dict(self.prov, part_first_run=int(runs[0]), part_runs=int(runs.size))
+        if hist is not None:  # histories first: a summary part is the proof that its runs are complete
+            hist_units = dict(self.history_units, run="1")
+            _write_parquet_atomic(_arrow_table(hist, hist_units, {"run": "run index in the campaign"}, prov),
+                                  self.hist_dir / name)
+        _write_parquet_atomic(_arrow_table(summary, self.units, self.descriptions, prov),
+                              self.summary_dir / name)
+
+
+def read_summary(out):
+    """The per-run summary of a campaign folder as a ``pyarrow.Table`` sorted by run.
+
+    Parameters
+    ----------
+    out : path
+        The campaign folder (or its ``summary`` subfolder).
+    """
+    out = Path(out)
+    folder = out / "summary" if (out / "summary").is_dir() else out
+    parts = sorted(folder.glob("part-*.parquet"))
+    if not parts:
+        raise SpaceplaneError(f"{out}: no campaign results (summary/part-*.parquet)")
+    tables = [pq.read_table(p) for p in parts]
+    table = pa.concat_tables(tables, promote_options="default")
+    table = table.replace_schema_metadata(tables[0].schema.metadata)
+    return table.sort_by("run")
+
+
+def read_histories(out, runs=None):
+    """Time histories of a campaign folder (``pyarrow.Table``, long format), sorted by run and time.
+
+    Parameters
+    ----------
+    out : path
+        The campaign folder (flown with ``histories=True``).
+    runs : int or sequence of int, optional
+        Only these runs.
+    """
+    folder = Path(out) / "histories"
+    if not folder.is_dir():
+        raise SpaceplaneError(f"{out}: no time histories (the campaign ran without histories)")
+    data = ds.dataset(folder, format="parquet")
+    flt = None if runs is None else pc.field("run").isin(list(np.atleast_1d(runs).tolist()))
+    return data.to_table(filter=flt).sort_by([("run", "ascending"), ("time_s", "ascending")])
