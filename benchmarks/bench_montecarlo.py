@@ -5,7 +5,13 @@ in-process (>= 100 runs/s), >= 60x a per-run ``scipy.integrate.solve_ivp`` loop 
 on a 2-worker local Dask cluster, scheduling overhead under 10 %; the fixed-step integrator's final
 altitude within 1 m of ``solve_ivp`` at tight tolerance.
 
-Run: ``python benchmarks/bench_montecarlo.py [--runs 1000] [--ivp-runs 3]``. Not a test.
+``--dof 6``: campaigns of the 6-DOF closed-loop ascent (issue 15, "Speed"): ``run_campaign`` of a
+Dryden, moderate campaign >= 50 runs/s on 2 cores in-process and on a 2-worker local Dask cluster,
+the two run by run identical; baseline in the same run: the bare kernel call
+(``run_batch_sixdof``) over the same seeds, so the campaign's own cost shows against it.
+
+Run: ``python benchmarks/bench_montecarlo.py [--runs 1000] [--ivp-runs 3]``, or
+``python benchmarks/bench_montecarlo.py --dof 6 [--runs 400]``. Not a test.
 """
 
 from __future__ import annotations
@@ -183,10 +189,47 @@ def main(runs: int = 1000, ivp_runs: int = 3, batch: int = 64) -> int:
     return 0 if all(met) else 1  # a missed target is a failed benchmark
 
 
+def main_sixdof(runs: int = 400) -> int:
+    """``--dof 6``: 6-DOF campaigns in-process and on 2 Dask workers against the bare kernel."""
+    from spaceplane.kernels.closedloop import SUM_NAMES
+    from spaceplane.simulation.campaign import Campaign, run_seed
+    from spaceplane.simulation.montecarlo import run_campaign
+    from spaceplane.simulation.sixdof_ascent import prepare_sixdof, run_batch_sixdof
+    from spaceplane.vehicles import load_vehicle
+
+    campaign = Campaign(dof=6, turbulence="dryden", severity="moderate", gains="step1", earth="spherical")
+    setup = prepare_sixdof(load_vehicle(campaign.vehicle), gains=campaign.gains, turbulence=campaign.turbulence,
+                           severity=campaign.severity, earth=campaign.earth, dt=campaign.dt_s,
+                           record_dt=campaign.record_dt_s)
+    run_batch_sixdof(setup, [np.random.default_rng(0)], record=False)  # kernel loaded (compiled once, then cached)
+    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start; numba kernel warm")
+    seeds = run_seed(campaign.seed, np.arange(runs))
+    t0 = time.perf_counter()
+    bare = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False, chunk=64)[0]
+    bare_rate = runs / (time.perf_counter() - t0)
+    r = run_campaign(campaign, runs=runs, setup=setup)
+    same_bare = all(np.array_equal(r.table[k], bare[:, SUM_NAMES.index(k)])
+                    for k in ("final_time_s", "max_abs_rudder_deg", "max_abs_q_deviation_percent"))
+    rate = r.runs_per_second
+    print(f"6-DOF in-process: {runs} ascents (Dryden, moderate) in {r.elapsed_s:.2f} s = {rate:.1f} runs/s "
+          f"(target >= 50): {'met' if rate >= 50 else 'NOT met'}; bare kernel call {bare_rate:.1f} runs/s "
+          f"(campaign / kernel {rate / bare_rate:.2f}), same numbers: {same_bare}")
+    d = run_campaign(campaign, runs=runs, workers=2)
+    same = all(np.array_equal(d.table[k], r.table[k]) for k in r.table)
+    print(f"6-DOF dask, 2 local workers (1 numba thread each): {runs} ascents in {d.elapsed_s:.2f} s = "
+          f"{d.runs_per_second:.1f} runs/s (target >= 50): {'met' if d.runs_per_second >= 50 else 'NOT met'}; "
+          f"scheduling overhead {d.scheduling_overhead:.1%}; per-run results identical to in-process: {same}")
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
+    return 0 if rate >= 50 and d.runs_per_second >= 50 and same and same_bare else 1
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=1000)
+    parser.add_argument("--runs", type=int, default=None, help="default 1000 (--dof 3), 400 (--dof 6)")
     parser.add_argument("--ivp-runs", type=int, default=3)
     parser.add_argument("--batch", type=int, default=64)
+    parser.add_argument("--dof", type=int, choices=(3, 6), default=3)
     args = parser.parse_args()
-    sys.exit(main(args.runs, args.ivp_runs, args.batch))
+    if args.dof == 6:
+        sys.exit(main_sixdof(args.runs or 400))
+    sys.exit(main(args.runs or 1000, args.ivp_runs, args.batch))

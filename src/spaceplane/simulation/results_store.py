@@ -61,11 +61,11 @@ SUMMARY_DESCRIPTIONS = {
     "stable": "completed, and the run's (dispersed) closed loop is stable at every design point",
 }
 #: columns of the per-run summary of a 6-DOF campaign (``dof = 6``) -> unit
-SIXDOF_SUMMARY_UNITS = {
-    "run": "1", "seed": "1", "final_time_s": "s", "final_mach": "1", "max_abs_elevator_deg": "deg",
-    "max_abs_aileron_deg": "deg", "max_abs_rudder_deg": "deg", "max_abs_beta_deg": "deg", "max_abs_phi_deg": "deg",
-    "max_abs_q_deviation_percent": "% of Q0", "saturated_elevator": "1", "saturated_aileron": "1",
-    "saturated_rudder": "1", "completed": "bool", "stable": "bool",
+SIXDOF_SUMMARY_UNITS = {  # in the order of the kernel's summary (spaceplane.kernels.closedloop.SUM_NAMES)
+    "run": "1", "seed": "1", "final_time_s": "s", "final_mach": "1", "completed": "bool",
+    "max_abs_elevator_deg": "deg", "max_abs_aileron_deg": "deg", "max_abs_rudder_deg": "deg", "max_abs_beta_deg": "deg",
+    "max_abs_phi_deg": "deg", "max_abs_q_deviation_percent": "% of Q0", "saturated_elevator": "1",
+    "saturated_aileron": "1", "saturated_rudder": "1", "stable": "bool",
 }
 SIXDOF_SUMMARY_DESCRIPTIONS = {
     **{k: SUMMARY_DESCRIPTIONS[k] for k in ("run", "seed", "final_time_s", "final_mach",
@@ -96,7 +96,18 @@ def summary_columns(dof: int) -> tuple[dict, dict]:
 
 
 def provenance(campaign, seed: int, runs: int, spec, histories: bool) -> dict:
-    """The manifest of a campaign (``campaign``: a Campaign, ``spec``: its RunSpec)."""
+    """The manifest of a campaign: what it flies, how its seeds derive, the versions (plain JSON data).
+
+    Parameters
+    ----------
+    campaign : Campaign
+    seed, runs : int
+        The campaign seed and run count.
+    spec : RunSpec
+        The vehicle and the simulation options (dof, turbulence, severity, gains, earth, steps).
+    histories : bool
+        Whether time histories are written.
+    """
     versions = {"numpy": np.__version__, "numba": numba.__version__, "python": platform.python_version()}
     if pa is not None:
         versions["pyarrow"] = pa.__version__
@@ -222,6 +233,7 @@ class Dataset:
         raise CampaignFileError(f"{self.out}: cannot take the lock {lock}")
 
     def close(self) -> None:
+        """Release the folder's lock (if this process holds it)."""
         lock = getattr(self, "_lock_path", None)
         if lock is not None:
             with contextlib.suppress(OSError):
@@ -249,9 +261,19 @@ class Dataset:
         return done
 
     def parts(self) -> list[Path]:
+        """The summary part files, sorted."""
         return sorted(self.summary_dir.glob("part-*.parquet")) if self.summary_dir.exists() else []
 
     def write(self, summary: dict, hist: dict | None) -> None:
+        """Write one batch: its history part (if any), then its summary part, each atomically.
+
+        Parameters
+        ----------
+        summary : dict
+            Column -> (R,) array of the batch's runs.
+        hist : dict or None
+            Column -> array of the time histories (long format).
+        """
         runs = summary["run"]
         name = f"part-{int(runs[0]):09d}-{runs.size:06d}.parquet"
         prov = dict(self.prov, part_first_run=int(runs[0]), part_runs=int(runs.size))

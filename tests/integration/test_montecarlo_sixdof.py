@@ -1,0 +1,128 @@
+"""``spaceplane montecarlo --dof 6``: campaigns of the 6-DOF closed-loop ascent (issue 15 item 5).
+
+Small campaigns (the 6-DOF kernel is compiled once, then cached): the runs reproduce ``simulate
+--dof 6`` run by run, do not depend on the batch size or on Dask workers, resume to the same
+results, and a folder of other options is refused.
+"""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pyarrow")
+
+from spaceplane.cli import main  # noqa: E402
+from spaceplane.errors import CampaignFileError, SpaceplaneError  # noqa: E402
+from spaceplane.simulation.campaign import Campaign, campaign_from_text  # noqa: E402
+from spaceplane.simulation.montecarlo import (  # noqa: E402
+    SIXDOF_SUMMARY_UNITS, read_histories, read_summary, run_campaign)
+from spaceplane.simulation.seeds import run_seed  # noqa: E402
+from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof  # noqa: E402
+
+RUNS = 6
+SIX = Campaign(seed=7, dof=6, gains="step1", turbulence="dryden", severity="moderate", earth="spherical")
+
+
+@pytest.fixture(scope="module")
+def setup(nal):
+    return prepare_sixdof(nal, gains="step1", turbulence="dryden", severity="moderate", earth="spherical",
+                          dt=SIX.dt_s, record_dt=SIX.record_dt_s)
+
+
+@pytest.fixture(scope="module")
+def reference(setup):
+    """The in-process campaign, one batch: every other execution must reproduce it run by run."""
+    return run_campaign(SIX, runs=RUNS, batch_size=RUNS, setup=setup)
+
+
+def _same(a: dict, b: dict):
+    assert set(a) == set(b)
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+
+
+def test_runs_are_simulate_dof6_runs(nal, setup, reference):
+    t = reference.table
+    assert list(t) == list(SIXDOF_SUMMARY_UNITS)
+    assert np.array_equal(t["run"], np.arange(RUNS))
+    assert np.array_equal(t["seed"], run_seed(7, np.arange(RUNS)))
+    for i in (0, RUNS - 1):  # run i of seed S is `simulate --dof 6 --seed S --run i`
+        alone = simulate_sixdof(nal, seed=int(t["seed"][i]), setup=setup).summary()
+        for k in ("final_time_s", "final_mach", "max_abs_elevator_deg", "max_abs_aileron_deg", "max_abs_rudder_deg",
+                  "max_abs_beta_deg", "max_abs_phi_deg", "max_abs_q_deviation_percent"):
+            assert t[k][i] == alone[k], k
+        for surface, f in alone["saturated_fraction"].items():
+            assert t[f"saturated_{surface}"][i] == f
+        assert t["stable"][i] == alone["stable"] == t["completed"][i]
+    assert np.all((t["saturated_rudder"] >= 0) & (t["saturated_rudder"] <= 1))
+    assert len(np.unique(t["max_abs_rudder_deg"])) == RUNS  # every run its own gusts
+    s = reference.summary()
+    assert s["dof"] == 6 and set(s["saturated_fraction"]) == {"elevator", "aileron", "rudder"}
+    assert s["max_abs_rudder_deg"]["max"] == pytest.approx(np.max(t["max_abs_rudder_deg"]), rel=0, abs=0)
+
+
+def test_batch_size_and_dask_workers_do_not_change_results(setup, reference):
+    small = run_campaign(SIX, runs=RUNS, batch_size=2, setup=setup)
+    _same(small.table, reference.table)
+    dask = run_campaign(SIX, runs=RUNS, workers=2, batch_size=2)
+    assert dask.workers == 2
+    _same(dask.table, reference.table)
+
+
+def test_interrupted_campaign_resumes_to_the_same_results(tmp_path, setup, reference):
+    out = tmp_path / "mc6"
+
+    def stop(done, total):
+        if done >= 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_campaign(SIX, runs=RUNS, batch_size=2, setup=setup, out=out, histories=True, progress=stop)
+    assert len(read_summary(out)) == 2  # stopped part-way
+    resumed = run_campaign(SIX, runs=RUNS, batch_size=4, setup=setup, out=out, resume=True, histories=True)
+    assert resumed.runs_simulated == RUNS - 2
+    _same(resumed.table, reference.table)
+    table = read_summary(out)
+    assert table.column("run").to_pylist() == list(range(RUNS))
+    prov = json.loads(table.schema.metadata[b"spaceplane"])
+    assert (prov["dof"], prov["gains"], prov["earth"], prov["turbulence"], prov["severity"]) == \
+        (6, "step1", "spherical", "dryden", "moderate")
+    assert table.schema.field("max_abs_rudder_deg").metadata[b"unit"] == b"deg"
+    hist = read_histories(out, runs=[1])
+    assert set(hist.column("run").to_pylist()) == {1} and "rudder_deg" in hist.column_names
+    assert hist.schema.field("rudder_deg").metadata[b"unit"] == b"deg"
+    with pytest.raises(CampaignFileError, match="differs in .*gains"):
+        run_campaign(dataclasses.replace(SIX, gains="step2"), runs=RUNS, out=out, resume=True)
+
+
+def test_cli_dof6_json_resume_and_other_options(capsys, tmp_path):
+    out = str(tmp_path / "cli6")
+    args = ["montecarlo", "--dof", "6", "--runs", "3", "--seed", "7", "--turbulence", "dryden", "--severity",
+            "moderate", "--out", out, "--json"]
+    assert main(args) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["options"]["dof"] == 6 and s["options"]["gains"] == "step1" and s["options"]["earth"] == "spherical"
+    for k in ("max_abs_elevator_deg", "max_abs_aileron_deg", "max_abs_rudder_deg", "max_abs_beta_deg",
+              "max_abs_phi_deg", "max_abs_q_deviation_percent", "saturated_fraction"):
+        assert k in s, k
+    assert main(args + ["--resume"]) == 0  # nothing left to fly: the same statistics
+    again = json.loads(capsys.readouterr().out)
+    assert again["max_abs_rudder_deg"] == s["max_abs_rudder_deg"] and again["runs_per_second"] is None
+    for other in (["--gains", "step2"], ["--earth", "flat"], ["--severity", "light"], ["--dof", "3"]):
+        given = args + ["--resume"] + other
+        assert main(given) == 2, other
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("error: ") and "holds a different campaign" in err and "\n" not in err, err
+
+
+def test_bad_dof6_requests_are_one_line(capsys):
+    assert main(["montecarlo", "--runs", "2", "--gains", "step2"]) == 2  # --gains needs --dof 6
+    assert "--gains" in capsys.readouterr().err
+    drag = campaign_from_text("[dispersions.drag]\ndistribution = 'normal'\nstd = 0.01\n")
+    with pytest.raises(SpaceplaneError, match="6-DOF campaign cannot disperse drag"):
+        run_campaign(dataclasses.replace(drag, dof=6), runs=2)
+    text = "[simulation]\ndof = 6\n[dispersions.drag]\ndistribution = 'normal'\nstd = 0.01\n"
+    with pytest.raises(CampaignFileError, match="dispersions.drag: a 6-DOF campaign"):
+        campaign_from_text(text, file="c.toml")
