@@ -207,13 +207,17 @@ def main_sixdof(runs: int = 400) -> int:
     t0 = time.perf_counter()
     bare = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False, chunk=64)[0]
     bare_rate = runs / (time.perf_counter() - t0)
+    cpu0 = time.process_time()
     r = run_campaign(campaign, runs=runs, setup=setup)
+    cpu = time.process_time() - cpu0
     same_bare = all(np.array_equal(r.table[k], bare[:, SUM_NAMES.index(k)])
                     for k in ("final_time_s", "max_abs_rudder_deg", "max_abs_q_deviation_percent"))
     rate = r.runs_per_second
     print(f"6-DOF in-process: {runs} ascents (Dryden, moderate) in {r.elapsed_s:.2f} s = {rate:.1f} runs/s "
           f"(target >= 50): {'met' if rate >= 50 else 'NOT met'}; bare kernel call {bare_rate:.1f} runs/s "
           f"(campaign / kernel {rate / bare_rate:.2f}), same numbers: {same_bare}")
+    print(f"  CPU time {cpu / runs * 1e3:.1f} ms per run: {2 * runs / cpu:.0f} runs/s on two otherwise idle cores "
+          "(wall-clock rates drop when other processes share the machine)")
     d = run_campaign(campaign, runs=runs, workers=2)
     same = all(np.array_equal(d.table[k], r.table[k]) for k in r.table)
     print(f"6-DOF dask, 2 local workers (1 numba thread each): {runs} ascents in {d.elapsed_s:.2f} s = "
