@@ -7,6 +7,10 @@ results, and a folder of other options is refused.
 
 import dataclasses
 import json
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -126,3 +130,30 @@ def test_bad_dof6_requests_are_one_line(capsys):
     text = "[simulation]\ndof = 6\n[dispersions.drag]\ndistribution = 'normal'\nstd = 0.01\n"
     with pytest.raises(CampaignFileError, match="dispersions.drag: a 6-DOF campaign"):
         campaign_from_text(text, file="c.toml")
+
+
+def test_sigkill_then_resume_gives_the_uninterrupted_results(tmp_path, setup):
+    out = tmp_path / "killed"
+    runs, opts = 24, ["--dof", "6", "--seed", "7", "--turbulence", "dryden", "--severity", "moderate"]
+    proc = subprocess.Popen([sys.executable, "-m", "spaceplane", "montecarlo", "--runs", str(runs), *opts,
+                             "--batch-size", "2", "--out", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 300
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if len(list((out / "summary").glob("part-*.parquet"))) >= 2:
+                break
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=60)
+    assert proc.returncode == -signal.SIGKILL
+    assert 0 < len(read_summary(out)) < runs  # killed part-way
+    res = subprocess.run([sys.executable, "-m", "spaceplane", "montecarlo", "--runs", str(runs), *opts,
+                          "--batch-size", "5", "--out", str(out), "--resume"], capture_output=True, text=True,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr
+    table = read_summary(out)
+    whole = run_campaign(SIX, runs=runs, setup=setup)
+    got = {k: table.column(k).to_numpy(zero_copy_only=False) for k in table.column_names}
+    _same(got, whole.table)
