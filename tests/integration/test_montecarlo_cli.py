@@ -5,7 +5,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -13,6 +12,7 @@ import pytest
 pytest.importorskip("pyarrow")
 
 from spaceplane.cli import main  # noqa: E402
+from tests.integration.montecarlo_kill import kill_after_parts  # noqa: E402
 from spaceplane.simulation.campaign import Campaign  # noqa: E402
 from spaceplane.simulation.montecarlo import read_summary, run_campaign  # noqa: E402
 
@@ -73,19 +73,7 @@ def test_cli_errors_are_one_line(capsys, tmp_path):
 def test_sigkill_then_resume_has_every_run_once(tmp_path, setup):
     out = tmp_path / "mc"
     runs = 60
-    proc = subprocess.Popen([sys.executable, "-m", "spaceplane", "montecarlo", "--runs", str(runs), "--seed", "5",
-                             "--batch-size", "2", "--out", str(out)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 300
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if len(list((out / "summary").glob("part-*.parquet"))) >= 3:
-                break
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGKILL)
-    finally:
-        proc.wait(timeout=60)
-    assert proc.returncode == -signal.SIGKILL
+    assert kill_after_parts(["--runs", str(runs), "--seed", "5", "--batch-size", "2"], out, 3) == -signal.SIGKILL
     n_before = len(read_summary(out))
     assert 0 < n_before < runs  # killed part-way
     res = _cli("--runs", str(runs), "--seed", "5", "--batch-size", "4", "--out", str(out), "--resume", "--json")

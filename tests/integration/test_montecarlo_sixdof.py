@@ -10,7 +10,6 @@ import json
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -24,6 +23,7 @@ from spaceplane.simulation.montecarlo import (  # noqa: E402
     SIXDOF_SUMMARY_UNITS, read_histories, read_summary, run_campaign)
 from spaceplane.simulation.seeds import run_seed  # noqa: E402
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof  # noqa: E402
+from tests.integration.montecarlo_kill import kill_after_parts  # noqa: E402
 
 RUNS = 6
 SIX = Campaign(seed=7, dof=6, gains="step1", turbulence="dryden", severity="moderate", earth="spherical")
@@ -135,19 +135,7 @@ def test_bad_dof6_requests_are_one_line(capsys):
 def test_sigkill_then_resume_gives_the_uninterrupted_results(tmp_path, setup):
     out = tmp_path / "killed"
     runs, opts = 24, ["--dof", "6", "--seed", "7", "--turbulence", "dryden", "--severity", "moderate"]
-    proc = subprocess.Popen([sys.executable, "-m", "spaceplane", "montecarlo", "--runs", str(runs), *opts,
-                             "--batch-size", "2", "--out", str(out)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 300
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if len(list((out / "summary").glob("part-*.parquet"))) >= 2:
-                break
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGKILL)
-    finally:
-        proc.wait(timeout=60)
-    assert proc.returncode == -signal.SIGKILL
+    assert kill_after_parts(["--runs", str(runs), *opts, "--batch-size", "2"], out, 2) == -signal.SIGKILL
     assert 0 < len(read_summary(out)) < runs  # killed part-way
     res = subprocess.run([sys.executable, "-m", "spaceplane", "montecarlo", "--runs", str(runs), *opts,
                           "--batch-size", "5", "--out", str(out), "--resume"], capture_output=True, text=True,

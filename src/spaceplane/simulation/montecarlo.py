@@ -466,3 +466,9 @@ def _fly(campaign, runs, seed, spec, dataset, out, batch, histories, workers, sc
     if dataset is not None:
         write_text_atomic(dataset.out / "summary.json", dumps(result.summary(), strict=False, indent=2) + "\n")
     return result
+
+
+__all__ = ["CampaignResult", "RunSpec", "closed_loop_stable", "dispersion_arguments", "read_histories", "read_summary",
+           "run_campaign", "run_spec", "simulate_runs", "statistics", "check_resources", "check_scheduler_address",
+           "FORMAT", "SCHEDULER_SCHEMES", "SCHEDULER_TIMEOUT", "SIXDOF_SUMMARY_DESCRIPTIONS", "SIXDOF_SUMMARY_UNITS", "SUMMARY_DESCRIPTIONS",
+           "SUMMARY_UNITS", "summary_columns"]
