@@ -50,7 +50,6 @@ from spaceplane.simulation.campaign_batch import (  # noqa: F401  (re-exported: 
 from spaceplane.simulation.dask_cluster import (  # noqa: F401  (re-exported)
     SCHEDULER_SCHEMES, SCHEDULER_TIMEOUT, check_scheduler_address, dask_client, run_on_dask)
 from spaceplane.simulation.dispersions import check_targets, dispersion_arguments  # noqa: F401
-from spaceplane.simulation import results_store
 from spaceplane.simulation.results_store import (  # noqa: F401  (re-exported: the results store API)
     FORMAT, SIXDOF_SUMMARY_DESCRIPTIONS, SIXDOF_SUMMARY_UNITS, SUMMARY_DESCRIPTIONS, SUMMARY_UNITS, Dataset,
     provenance, read_histories, read_summary, summary_columns)
@@ -356,8 +355,13 @@ def check_resources(runs: int, n_dispersions: int, *, out=None, workers=None, sc
     dof : {3, 6}
         The simulation (its summary columns).
     """
-    if out is not None and results_store.pq is None:
-        raise SpaceplaneError("writing a campaign to --out needs pyarrow: pip install 'spaceplane[montecarlo]'")
+    if out is not None:
+        try:  # asked at call time (the store imports it when present): an availability check, not a use
+            import pyarrow  # noqa: F401
+            import pyarrow.parquet  # noqa: F401
+        except ImportError:
+            raise SpaceplaneError("writing a campaign to --out needs pyarrow: pip install 'spaceplane[montecarlo]'") \
+                from None
     if workers is not None or scheduler is not None:
         try:  # only checked here: importing distributed takes about 1.8 s (see dask_cluster)
             import distributed  # noqa: F401
