@@ -102,7 +102,8 @@ class CampaignResult:
     campaign : Campaign
     runs, seed : int
     table : dict of column -> ndarray
-        Every run's summary, sorted by run (columns :data:`SUMMARY_UNITS`, then ``factor_<name>``).
+        Every run's summary, sorted by run (columns :data:`SUMMARY_UNITS`, or :data:`SIXDOF_SUMMARY_UNITS`
+        for dof 6, then ``factor_<name>``).
     runs_simulated : int
         Runs flown by this call (fewer than ``runs`` when resuming).
     elapsed_s : float
@@ -243,13 +244,13 @@ def run_campaign(campaign: Campaign | None = None, *, runs: int | None = None, s
                  out=None, resume: bool = False, histories: bool = False, batch_size: int | None = None,
                  workers: int | None = None, scheduler: str | None = None, client=None, setup=None,
                  vehicle=None, progress=None) -> CampaignResult:
-    """Fly a Monte Carlo campaign of the §6 ascent.
+    """Fly a Monte Carlo campaign of the §6 ascent (``campaign.dof = 3``) or of the 6-DOF ascent (6).
 
     Parameters
     ----------
     campaign : Campaign, optional
         What to fly (:func:`spaceplane.simulation.campaign.load_campaign`); default: the paper's
-        frozen gust, light turbulence, no dispersion, the embedded vehicle.
+        frozen gust, light turbulence, no dispersion, the embedded vehicle, the §6 simulation.
     runs, seed : int, optional
         Override the campaign's run count and seed.
     out : path, optional
@@ -268,8 +269,10 @@ def run_campaign(campaign: Campaign | None = None, *, runs: int | None = None, s
         Address of an existing Dask scheduler to use instead.
     client : distributed.Client, optional
         An existing Dask client to use instead.
-    setup : Setup, optional
-        A prepared setup for in-process batches (must match the campaign's simulation options).
+    setup : Setup or SixDofSetup, optional
+        A prepared setup for in-process batches (must match the campaign's dof and simulation
+        options: :func:`~spaceplane.simulation.ascent.prepare` or
+        :func:`~spaceplane.simulation.sixdof_ascent.prepare_sixdof`).
     vehicle : Vehicle, optional
         Fly this loaded vehicle instead of the campaign's (see :func:`run_spec`).
     progress : callable, optional
