@@ -114,24 +114,55 @@ def test_saturation_counts_a_forced_case(nal):
     assert np.max(np.abs(rate)) <= 0.1 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 15): final time agrees (< 0.5 s with earth='curved'), but the "
-                   "6-DOF largest elevator perturbation is 0.823 deg against §6's 0.996 deg at seed 0 (-17 %); "
-                   "not yet explained (candidates: the trim model about alpha_c, C_Z,de of the feedback, gains held "
-                   "below Mach 1.5)")
-def test_dof6_reproduces_the_section_6_simulation(nal, step1):
-    """Lateral states and gusts off, the paper's frozen gust, the same seed, §6's Earth (curvature,
-    constant g): final time within 0.5 s, largest elevator perturbation and Q deviation within 10 %
-    of --dof 3. (With mu/r^2 gravity the 6-DOF run arrives 0.55 s early at seed 0: 1 % less g at 30 km.)"""
+@pytest.fixture(scope="module")
+def section6_pairs(nal, step1):
     setup = prepare_sixdof(nal, turbulence="paper", lateral=False, schedule=step1, earth="curved")
-    for seed in (0, 1):
-        three = simulate_ascent(nal, seed=seed, turbulence="paper")
-        six = simulate_sixdof(nal, seed=seed, setup=setup)
+    return [(seed, simulate_ascent(nal, seed=seed, turbulence="paper"), simulate_sixdof(nal, seed=seed, setup=setup))
+            for seed in (0, 1)]
+
+
+def test_dof6_reproduces_the_section_6_simulation(section6_pairs):
+    """Lateral states and gusts off, the paper's frozen gust, the same seed, §6's Earth (curvature,
+    constant g): final time within 0.5 s and largest elevator perturbation within 10 % of --dof 3.
+    (With mu/r^2 gravity the 6-DOF run arrives 0.55 s early at seed 0: 1 % less g at 30 km.)
+
+    Measured (step 1, dt 0.04 s): seed 0, 546.556 s / 0.967 deg against §6's 546.534 s / 0.996 deg
+    (-2.9 %); seed 1, 546.609 s / 0.933 deg against 546.538 s / 0.944 deg (-1.1 %). The elevator time
+    histories agree to 0.02-0.06 deg rms (their rms 0.1-0.3 deg). What remains: the 6-DOF starts at
+    q = 0 while its trimmed climb pitches at q_ref = 0.12 deg/s (a 0.14 deg elevator transient in
+    the first 2 s that §6, starting on its reference, does not have); its alpha tracks alpha_c with
+    the lag of the placed short period, where §6 is trimmed at alpha_c instantly; and the nonlinear
+    moments and the flight Mach number's derivatives replace eq (35)'s interpolated matrices (held
+    at Mach 1.5 below it in §6, with Mach 1.5's V0 in the rate terms). Until the feedback acted on
+    the whole pitch rate (K2 q instead of K2 (q - q_ref)), the climb's own 0.12 deg/s gave a standing
+    0.14 deg offset and the 6-DOF maximum was 0.823 deg at seed 0 (-17 %).
+    """
+    for seed, three, six in section6_pairs:
         s = six.summary()
         assert s["stable"] and three.stable
         assert abs(s["final_time_s"] - three.final_time_s) < 0.5, (seed, s["final_time_s"], three.final_time_s)
-        for key in ("max_abs_elevator_deg", "max_abs_q_deviation_percent"):
-            assert s[key] == pytest.approx(getattr(three, key), rel=0.10), (seed, key)
+        assert s["max_abs_elevator_deg"] == pytest.approx(three.max_abs_elevator_deg, rel=0.10), seed
         assert s["max_abs_beta_deg"] == 0.0 and s["max_abs_phi_deg"] == 0.0
+
+
+@pytest.mark.xfail(strict=True, reason="a modelling difference of §6, not of the 6-DOF model: §6's eqs (38)-(39) "
+                   "drive the point mass with alpha* = alpha_c + d_alpha + d_alpha_turb (eqs 41-42) while eq (43) "
+                   "adds d_theta - d_alpha, whose eq (35) carries the same perturbation lift again: the gusts' "
+                   "lift and drag act twice on nu and V. 6-DOF 0.195 / 0.128 % against §6's 0.349 / 0.222 % "
+                   "(seeds 0, 1); §6 with its point mass at alpha_c (counted once): 0.155 / 0.110 %")
+def test_dof6_q_deviation_matches_the_section_6_simulation(section6_pairs):
+    """Largest Q deviation within 10 % of --dof 3 (the acceptance bullet's second quantity).
+
+    Measured (step 1, dt 0.04 s, frozen gust): seed 0, 0.195 % against §6's 0.349 % (-44 %); seed 1,
+    0.128 % against 0.222 % (-43 %). Controlled experiment: the §6 kernel with eqs (38)-(39)
+    evaluated at alpha_c (the reference, index 0, the perturbations then entering through eqs 43-44
+    only) gives 0.155 % and 0.110 % with the same elevator maxima (0.996, 0.944 deg) and final times
+    within 0.03 s; the 6-DOF's remaining +26 % / +16 % over that is of the order of its undisturbed
+    run's own Q error (0.061 %, from the start transient and the alpha tracking lag).
+    """
+    for seed, three, six in section6_pairs:
+        s = six.summary()
+        assert s["max_abs_q_deviation_percent"] == pytest.approx(three.max_abs_q_deviation_percent, rel=0.10), seed
 
 
 def test_seeds_give_the_same_runs_whatever_the_batch_and_thread_count(nal, step1):

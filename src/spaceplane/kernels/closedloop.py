@@ -25,9 +25,13 @@ Control laws (evaluated at every Runge-Kutta stage, an analogue controller):
   with K [deg/kPa] interpolated in Mach, the feed-forward alpha_ff of the reference ascent as in
   :mod:`spaceplane.simulation.ascent`), Q = rho V^2 / 2 of the inertial speed as in §6; or a held
   angle of attack (``cl[C_QLOOP] = 0``);
-* elevator ``delta_e,c = delta_trim(alpha_c, M) + K1 (alpha - alpha_c) + K2 q`` (eq 22), where the
-  trim deflection zeroes C_m at (alpha_c, q = 0): §6's "trimmed at alpha_c", the feedback being
-  the perturbation;
+* elevator ``delta_e,c = delta_trim(alpha_c, q_ref, M) + K1 (alpha - alpha_c) + K2 (q - q_ref)``
+  (eq 22), where q_ref is the pitch rate of the trimmed climb at alpha_c (the point mass's inertial
+  flight-path turn rate, eq 39 without the horizon's V/R) and the trim deflection zeroes C_m at
+  (alpha_c, q_ref): §6's "trimmed at alpha_c", the feedback acting on the perturbations d_alpha,
+  d_q of eq (36) only. (Feeding back the whole q instead opposes the climb's own pitch rate, about
+  0.12 deg/s at Mach 1.4: a standing 0.14 deg elevator offset and 0.05 deg alpha error that the §6
+  simulation does not have.) With a held alpha, q_ref = 0;
 * aileron ``K3 p + K4 Phi`` and rudder ``K5 beta + K6 r`` (eqs 26, 27);
 * gains linear in the flight Mach number between the design points, held outside.
 
@@ -136,29 +140,6 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
         alpha_c = Kq * DEG / 1000.0 * (Q - cl[C_Q0]) + _lerp(ff_mach, ff_alpha, mach)
     else:
         alpha_c = cl[C_AHOLD]
-    # trim deflection at alpha_c, with the Mach rows the rigid body uses
-    la, ha, fa = rb._mach_cell(aero_mach, mach)
-    cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])
-    cma = aero[la, rb.A_CM_ALPHA] + fa * (aero[ha, rb.A_CM_ALPHA] - aero[la, rb.A_CM_ALPHA])
-    cmd = aero[la, rb.A_CM_DE] + fa * (aero[ha, rb.A_CM_DE] - aero[la, rb.A_CM_DE])
-    aref = aero[la, rb.A_ALPHA] + fa * (aero[ha, rb.A_ALPHA] - aero[la, rb.A_ALPHA])
-    de_trim = -(cm0 + cma * (alpha_c - aref)) / cmd
-    k1 = K[lo, 0] + f * (K[hi, 0] - K[lo, 0])
-    k2 = K[lo, 1] + f * (K[hi, 1] - K[lo, 1])
-    c_e = de_trim + k1 * (alpha - alpha_c) + k2 * x[rb.I_Q] + ext[0]
-    lateral = cl[C_LAT] > 0.5
-    c_a = ext[1]
-    c_r = ext[2]
-    if lateral:
-        k3 = K[lo, 2] + f * (K[hi, 2] - K[lo, 2])
-        k4 = K[lo, 3] + f * (K[hi, 3] - K[lo, 3])
-        k5 = K[lo, 4] + f * (K[hi, 4] - K[lo, 4])
-        k6 = K[lo, 5] + f * (K[hi, 5] - K[lo, 5])
-        c_a += k3 * x[rb.I_P] + k4 * phi
-        c_r += k5 * beta + k6 * x[rb.I_R]
-    d_e, dd_e, s_e = _actuator(c_e, x[I_DE], cl[C_TAU], cl[C_POS], cl[C_RATE])
-    d_a, dd_a, s_a = _actuator(c_a, x[I_DA], cl[C_TAU + 1], cl[C_POS + 1], cl[C_RATE + 1])
-    d_r, dd_r, s_r = _actuator(c_r, x[I_DR], cl[C_TAU + 2], cl[C_POS + 2], cl[C_RATE + 2])
     # thrust: eq (14) ramp, then eq (12); mass flow from eq (13)
     thr_h = _uniform(env_h0, env_dh, env[1], h)
     isp_h = _uniform(env_h0, env_dh, env[2], h)
@@ -172,6 +153,52 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
     else:
         T = cl[C_TI] + (tr / cl[C_RAMP]) * (tmax - cl[C_TI]) if tr < cl[C_RAMP] else tmax
         par[rb.P_MDOT] = T / (isp_h * isp_m * cl[C_G0]) if isp_h * isp_m > 0.0 else 0.0
+    # the pitch rate of the trimmed climb at alpha_c (q_ref, zero with a held alpha): the inertial
+    # turn rate of the flight path of the point mass, eqs (39) less its V/R (the horizon's own turn),
+    # (T sin(alpha_c) + Q S C_L(alpha_c, M)) / (m V) - g cos(gamma) / V, in body axes (cos Phi).
+    # Eq (22) feeds back the perturbations d_q = q - q_ref and d_alpha = alpha - alpha_c about the
+    # trimmed flight; the trim holds (alpha_c, q_ref): C_m0 + C_m,alpha (alpha_c - alpha_ref)
+    # + C_m,q q_ref c / 2V + C_m,de delta_trim = 0.
+    q_ref = 0.0
+    if cl[C_QLOOP] > 0.5:
+        plo, phh, fp = rb._mach_cell(polar_mach, mach)
+        nc = polar.shape[1] // 2
+        ad = alpha_c / DEG
+        cl_c = 0.0
+        for j in range(nc - 1, -1, -1):
+            cl_c = cl_c * ad + polar[plo, nc + j] + fp * (polar[phh, nc + j] - polar[plo, nc + j])
+        g = par[rb.P_G0]
+        if par[rb.P_EARTH] > 0.5 and par[rb.P_EARTH] < 1.5:
+            g = g * (par[rb.P_RE] / (par[rb.P_RE] + h)) ** 2
+        sg = -(2.0 * (e1 * e3 - e0 * e2) * u + 2.0 * (e2 * e3 + e0 * e1) * v
+               + (e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3) * w) / (nq2 * V)
+        cg = math.sqrt(max(1.0 - sg * sg, 0.0))
+        q_ref = ((T * math.sin(alpha_c) + Q * par[rb.P_S] * cl_c) / (x[rb.I_M] * V) - g * cg / V) * math.cos(phi)
+    # trim deflection at (alpha_c, q_ref), with the Mach rows the rigid body uses
+    la, ha, fa = rb._mach_cell(aero_mach, mach)
+    cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])
+    cma = aero[la, rb.A_CM_ALPHA] + fa * (aero[ha, rb.A_CM_ALPHA] - aero[la, rb.A_CM_ALPHA])
+    cmq = aero[la, rb.A_CM_Q] + fa * (aero[ha, rb.A_CM_Q] - aero[la, rb.A_CM_Q])
+    cmd = aero[la, rb.A_CM_DE] + fa * (aero[ha, rb.A_CM_DE] - aero[la, rb.A_CM_DE])
+    aref = aero[la, rb.A_ALPHA] + fa * (aero[ha, rb.A_ALPHA] - aero[la, rb.A_ALPHA])
+    vr = par[rb.P_VRATE] if par[rb.P_VRATE] > 0.0 else V
+    de_trim = -(cm0 + cma * (alpha_c - aref) + cmq * q_ref * par[rb.P_C] / (2.0 * vr)) / cmd
+    k1 = K[lo, 0] + f * (K[hi, 0] - K[lo, 0])
+    k2 = K[lo, 1] + f * (K[hi, 1] - K[lo, 1])
+    c_e = de_trim + k1 * (alpha - alpha_c) + k2 * (x[rb.I_Q] - q_ref) + ext[0]
+    lateral = cl[C_LAT] > 0.5
+    c_a = ext[1]
+    c_r = ext[2]
+    if lateral:
+        k3 = K[lo, 2] + f * (K[hi, 2] - K[lo, 2])
+        k4 = K[lo, 3] + f * (K[hi, 3] - K[lo, 3])
+        k5 = K[lo, 4] + f * (K[hi, 4] - K[lo, 4])
+        k6 = K[lo, 5] + f * (K[hi, 5] - K[lo, 5])
+        c_a += k3 * x[rb.I_P] + k4 * phi
+        c_r += k5 * beta + k6 * x[rb.I_R]
+    d_e, dd_e, s_e = _actuator(c_e, x[I_DE], cl[C_TAU], cl[C_POS], cl[C_RATE])
+    d_a, dd_a, s_a = _actuator(c_a, x[I_DA], cl[C_TAU + 1], cl[C_POS + 1], cl[C_RATE + 1])
+    d_r, dd_r, s_r = _actuator(c_r, x[I_DR], cl[C_TAU + 2], cl[C_POS + 2], cl[C_RATE + 2])
     ctrl[0] = d_e
     ctrl[1] = d_a
     ctrl[2] = d_r
@@ -267,15 +294,16 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
     summary : ndarray (R, N_SUM)
     history : ndarray (R, n_record, N_REC)
     n_rec : ndarray (R,)
-    demand : ndarray (R, n_demand, 3)
-        Largest |command| [deg] per Mach bin (elevator about its trim, aileron, rudder).
+    demand : ndarray (R, n_demand, 6)
+        Largest |command| [deg] per Mach bin (elevator about its trim, aileron, rudder), then 1 where
+        the surface was saturated at a step in that bin (elevator, aileron, rudder), else 0.
     """
     R = x0.shape[0]
     n = x0.shape[1]
     summary = np.zeros((R, N_SUM))
     history = np.full((R, n_record, N_REC), np.nan)
     n_rec = np.zeros(R, dtype=np.int64)
-    demand = np.zeros((R, n_demand, 3))
+    demand = np.zeros((R, n_demand, 6))
     for r in prange(R):
         cl = cl_all[r]
         par = par_all[r].copy()
@@ -368,6 +396,8 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
                     demand[r, kb, 0] = max(demand[r, kb, 0], abs(aux[6] - aux[9]) / DEG)
                     demand[r, kb, 1] = max(demand[r, kb, 1], abs(aux[7]) / DEG)
                     demand[r, kb, 2] = max(demand[r, kb, 2], abs(aux[8]) / DEG)
+                    for j in range(3):
+                        demand[r, kb, 3 + j] = max(demand[r, kb, 3 + j], aux[11 + j])
                 if step % record_every == 0 and n_rec[r] < n_record:
                     row = history[r, n_rec[r]]
                     row[0] = t
