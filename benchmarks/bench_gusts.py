@@ -1,10 +1,14 @@
 """Benchmark: MIL-F-8785C gust filters (u, v, w, p) along one reference ascent, Mach 1.33 to 12.
 
-Target (issue 15 item 4): the four von Kármán filters advanced over the whole ascent at the §6
-kernel's step (0.04 s, about 13 700 steps) in <= 10 ms, a fifth of the 6-DOF ascent's 50 ms budget,
-excluding the one-time numba compilation (cached on disk). Timed side by side in the same run:
+Target and its basis. Issue 15 asks for one 6-DOF turbulent ascent (Mach 1.33 to 12) in <= 50 ms;
+the closed-loop kernel advances the four filters once per RK4 step (0.04 s, about 13 700 steps),
+beside its four right-hand-side evaluations. The filters may therefore take what the ascent without
+turbulence leaves of the 50 ms: target = 50 ms - t(6-DOF ascent, turbulence "none"), both timed in
+this run on this machine (so the load shows in both). (The earlier fixed 10 ms, "a fifth of the
+budget", was an allocation without a measurement behind it.) Timed side by side in the same run:
 (a) the same recursion in plain NumPy/SciPy (expm per step), over 500 steps and scaled, and (b) the
-existing §6 vertical-gust synthesis (one FFT field, w only) for the same distance.
+existing §6 vertical-gust synthesis (one FFT field, w only) for the same distance. Excludes the
+one-time numba compilation (cached on disk).
 Run: ``python benchmarks/bench_gusts.py``; exits 1 when the target is missed.
 """
 
@@ -50,6 +54,7 @@ def main() -> int:
     from spaceplane.environment._gust_kernel import fly_gusts
     from spaceplane.environment.gust_filters import gust_filter_parameters, gust_noise
     from spaceplane.environment.turbulence import SpectralGustField
+    from spaceplane.simulation.sixdof_ascent import prepare_sixdof, run_batch_sixdof
     from spaceplane.trajectory import fly_ascent
     from spaceplane.vehicles import load_vehicle
 
@@ -70,10 +75,15 @@ def main() -> int:
     base = _median(lambda: _numpy_steps(gf, "von-karman", V[:n_base], h[:n_base], dt, noise[1:]), 3) * t.size / n_base
     field = _median(lambda: SpectralGustField(np.random.default_rng(0), "von-karman", "severe",
                                               length_m=1.5 * float(ascent.final.downrange_m) + 1e5), 3)
-    target = 0.010
+    calm = prepare_sixdof(vehicle, turbulence="none")
+    ascent_none = _median(lambda: run_batch_sixdof(calm, [np.random.default_rng(0)], record=False), 5)
+    budget = 0.050
+    target = max(budget - ascent_none, 0.0)
     verdict = "PASS" if med <= target else "FAIL"
+    print(f"6-DOF closed-loop ascent without turbulence: median {ascent_none * 1e3:.1f} ms of the "
+          f"{budget * 1e3:g} ms budget")
     print(f"compiled filters u, v, w, p (von Karman): median {med * 1e3:.2f} ms "
-          f"({med / t.size * 1e9:.0f} ns/step); target <= {target * 1e3:g} ms -> {verdict}")
+          f"({med / t.size * 1e9:.0f} ns/step); target <= {target * 1e3:.1f} ms (what the ascent leaves) -> {verdict}")
     print(f"  NumPy/SciPy per-step baseline (scaled from {n_base} steps): {base * 1e3:.0f} ms, "
           f"{base / med:.0f}x slower")
     print(f"  the §6 FFT field, w only, for the same distance: {field * 1e3:.1f} ms")
