@@ -62,7 +62,7 @@ _P = np.array([
     [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423]])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rates(p, t, y, work, out, aux):
     """Eqs (1), (2), (4) and x' = V cos nu, with alpha from eq (15'), at time t and state y.
 
@@ -135,7 +135,7 @@ def _step(p, t, y, f0, h, K, ynew, err, work, tmp, aux):
     return st
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _dense(y, K, h, theta, out):
     """The fourth-order interpolant of a step at fraction theta of it."""
     for i in range(y.shape[0]):
@@ -157,7 +157,7 @@ def _grow(times, states, n):
     return t2, s2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _mach(p, V):
     return flight_state(p.atm, V, p.Q)[2]
 
@@ -363,7 +363,7 @@ def fly(p, y0, targets, t_max, rtol, atol, sample_dt, h_init):
                 ck_f[i] = f0[i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _margin_at(p, t, y, work, tmp, aux):
     rates(p, t, y, work, tmp, aux)
     return aux[11]
@@ -436,13 +436,13 @@ def initial_alpha(p, V, nu, m, rho, hs, mach, lo, hi, n_grid):
     return lo, 0.0, False
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _initial_thrust(p, need, mach, a_deg):
     CD, _ = polar(p.polar, mach, a_deg)
     return (need + p.Q * p.S * CD) / math.cos(a_deg * DEG)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _initial_residual(p, V, nu, m, need, mach, a_deg):
     CD, CL = polar(p.polar, mach, a_deg)
     T = (need + p.Q * p.S * CD) / math.cos(a_deg * DEG)

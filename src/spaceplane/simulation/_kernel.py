@@ -54,7 +54,7 @@ DEG = math.pi / 180.0
 # wherever they execute.
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _uniform_cell(x0, dx, n, x):
     """Cell index and fraction of ``x`` on the uniform grid x0 + k dx, k < n (clamped to the ends)."""
     u = (x - x0) / dx
@@ -66,7 +66,7 @@ def _uniform_cell(x0, dx, n, x):
     return i, u - i
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _atmos(atm_h0, atm_dh, atm, h):
     """From the uniform altitude table ``atm`` (rows: log rho, a, sigma_w, thrust and Isp altitude
     factors): density, speed of sound, gust intensity, A(h) of eq (12), C(h) of eq (13)."""
@@ -79,7 +79,7 @@ def _atmos(atm_h0, atm_dh, atm, h):
     return rho, a, sig, th, ih
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _lerp_uniform(x0, dx, table, x):
     """Linear interpolation in a table on a uniform grid (held constant outside it)."""
     if table.shape[0] == 1:
@@ -88,14 +88,14 @@ def _lerp_uniform(x0, dx, table, x):
     return table[i] + f * (table[i + 1] - table[i])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _machtab(m0, dm, mtab, mach):
     """The Mach factors B(M) of eq (12) and D(M) of eq (13) from their uniform table."""
     i, f = _uniform_cell(m0, dm, mtab.shape[1], mach)
     return mtab[0, i] + f * (mtab[0, i + 1] - mtab[0, i]), mtab[1, i] + f * (mtab[1, i + 1] - mtab[1, i])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _schedule(r, runs, design_mach, mach, Ast, bst, cst, kst):
     """Eq (35)'s matrices and eq (22)'s gains of run r at ``mach`` (linear in Mach, clamped)."""
     im, wm = cell(design_mach, mach)
@@ -110,7 +110,7 @@ def _schedule(r, runs, design_mach, mach, Ast, bst, cst, kst):
     kst[1] = K[r, 0, 1] if one else K[r, im, 1] + wm * (K[r, im + 1, 1] - K[r, im, 1])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     """Derivatives of one run's state; ``aux`` receives the recorded algebraic variables.
 
@@ -240,7 +240,7 @@ def simulate_batch(mod, runs, stepping):
             at = _gust(stepping.gust_mode, y, r, V_est, runs.gust_z, stepping.cell_m, runs.gust_field,
                        stepping.field_dx, sig)
             _schedule(r, runs, mod.design_mach, V_est / a_snd, Ast, bst, cst, kst)
-            # classical RK4; one call site of the (inlined) right-hand side
+            # classical RK4; one call site of the right-hand side
             for sg in range(4):
                 if sg == 0:
                     ts = t
