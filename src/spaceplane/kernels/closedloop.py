@@ -2,8 +2,8 @@
 rigid-body right-hand side of :mod:`spaceplane.kernels.rigidbody` (issue 15, item 3).
 
 Plain arrays in, plain arrays out; the friendly layer is :mod:`spaceplane.simulation.sixdof_ascent`.
-One call integrates a batch of runs (``prange`` over runs; each run reads only its own rows, so a
-run does not depend on the batch it is in).
+One call integrates a batch of runs (chunks of runs on threads, the compiled loop releasing the GIL;
+each run reads only its own rows, so a run does not depend on the batch it is in).
 
 State per run: the rigid-body state (slots 0-13 of :data:`~spaceplane.kernels.rigidbody.STATE_NAMES`)
 followed by :data:`EXTRA_NAMES`:
@@ -40,10 +40,12 @@ position limit or its rate is at the rate limit.
 
 from __future__ import annotations
 
+import inspect
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from numba import njit, prange
+from numba import get_num_threads, njit
 
 from spaceplane.environment import _gust_kernel as gk
 from spaceplane.kernels import rigidbody as rb
@@ -215,8 +217,8 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
     aux[15] = V
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach,
+@njit(cache=True, nogil=True, error_model="numpy")
+def _simulate_runs(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach,
                    q_gain_all, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef,
                    gust_z, ext,
                    dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand):
@@ -276,7 +278,7 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
     history = np.full((R, n_record, N_REC), np.nan)
     n_rec = np.zeros(R, dtype=np.int64)
     demand = np.zeros((R, n_demand, 3))
-    for r in prange(R):
+    for r in range(R):
         cl = cl_all[r]
         par = par_all[r].copy()
         K = K_all[r]
@@ -435,3 +437,45 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
             summary[r, 9 + j] = sat[j] / ns
         summary[r, 12] = step
     return summary, history, n_rec, demand
+
+
+#: Positions of the arguments of :func:`_simulate_runs` with one row per run (sliced into chunks of runs).
+_PER_RUN = frozenset(i for i, name in enumerate(inspect.signature(_simulate_runs.py_func).parameters)
+                     if name in ("x0", "par_all", "cl_all", "K_all", "q_gain_all", "noise", "gust_z"))
+
+
+def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach,
+                   q_gain_all, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef,
+                   gust_z, ext,
+                   dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand):
+    """Integrate every run of the batch: :func:`_simulate_runs` over chunks of runs on threads.
+
+    ``numba.get_num_threads()`` threads (``numba.set_num_threads`` sets it); the compiled kernel
+    releases the GIL, so the chunks run in parallel. Each run reads only its own rows, so the results
+    do not depend on the chunking or on the number of threads.
+
+    Parameters
+    ----------
+    x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach, q_gain_all,
+    ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef, gust_z, ext, dt,
+    t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand : as :func:`_simulate_runs`
+
+    Returns
+    -------
+    summary, history, n_rec, demand : as :func:`_simulate_runs`
+    """
+    args = (x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach, q_gain_all,
+            ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef, gust_z, ext,
+            dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand)
+    R = x0.shape[0]
+    n_threads = max(1, min(get_num_threads(), R))
+    if n_threads == 1:
+        return _simulate_runs(*args)
+    size = -(-R // (4 * n_threads))  # a few chunks per thread: runs that stop early leave no thread idle
+
+    def chunk(lo):
+        return _simulate_runs(*(a[lo:lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
+
+    with ThreadPoolExecutor(n_threads) as pool:
+        parts = list(pool.map(chunk, range(0, R, size)))
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(4))
