@@ -60,6 +60,11 @@ ENTRIES = {
         "gf = gust_filter_parameters('severe', 'von-karman', span_m=20.0)\n"
         "V = np.linspace(400.0, 3500.0, 13700); h = np.linspace(10e3, 40e3, 13700)\n",
         "simulate_gusts(gf, V, h, 0.04, np.random.default_rng(1))"),
+    "qloop.q_loop_jacobian": (
+        "from spaceplane.control.qcontrol import consistent_matrices, reference_from_condition\n"
+        "from spaceplane.dynamics.modes import reference_conditions\n"
+        "v = load_vehicle()\nref = reference_from_condition(v, reference_conditions(v, [2.0])[0])\n",
+        "consistent_matrices(v, ref)"),
 }
 
 CHILD = r'''

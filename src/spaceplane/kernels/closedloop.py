@@ -476,6 +476,9 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
     def chunk(lo):
         return _simulate_runs(*(a[lo:lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
 
-    with ThreadPoolExecutor(n_threads) as pool:
+    pool = ThreadPoolExecutor(n_threads)
+    try:
         parts = list(pool.map(chunk, range(0, R, size)))
+    finally:  # on an interrupt, the chunks not started are dropped, not flown
+        pool.shutdown(wait=True, cancel_futures=True)
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(4))
