@@ -22,3 +22,13 @@ def nal_toml_text():
     from spaceplane.vehicles import resolve_vehicle_path
 
     return resolve_vehicle_path("nal-spaceplane").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="session")
+def nal_report(tmp_path_factory, nal):
+    """The embedded vehicle's full report (seed 3), built once for the tests that only read it:
+    (its folder, its summary). Copy it before changing it."""
+    from spaceplane.report import build_report
+
+    out = tmp_path_factory.mktemp("rep") / "report"
+    return out, build_report(nal, out, seed=3)

@@ -2,6 +2,7 @@
 
 import json
 import math
+import shutil
 import tomllib
 from collections import Counter
 
@@ -15,10 +16,8 @@ from spaceplane.verification.trajectory import COLUMNS
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory, nal):
-    out = tmp_path_factory.mktemp("rep") / "report"
-    summary = build_report(nal, out, seed=3)
-    return out, summary
+def report(nal_report):
+    return nal_report
 
 
 def test_report_files(report):
@@ -44,9 +43,9 @@ def test_scoreboard_matches_json(report):
     assert data["provenance"]["seed"] == 3 and len(data["provenance"]["vehicle_sha256"]) == 64
 
 
-def test_report_replaces_atomically(tmp_path, nal, monkeypatch):
+def test_report_replaces_atomically(tmp_path, nal, monkeypatch, report):
     out = tmp_path / "r"
-    build_report(nal, out, quick=True)
+    shutil.copytree(report[0], out)  # a built report (the shared one, not built again)
     before = (out / "index.html").read_text()
     import spaceplane.report.sections.trajectory as sec
 

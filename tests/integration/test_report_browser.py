@@ -37,12 +37,8 @@ def _require_browser():
 
 
 @pytest.fixture(scope="module")
-def built_report(tmp_path_factory, nal):
-    from spaceplane.report import build_report
-
-    out = tmp_path_factory.mktemp("browser") / "report"
-    build_report(nal, out, seed=1, quick=True)
-    return out
+def built_report(nal_report):
+    return nal_report[0]  # the full report, built once for the session (tests/conftest.py)
 
 
 def test_report_in_chromium(built_report, tmp_path):
