@@ -38,7 +38,7 @@ W_PHI, W_Q, W_U, W_X = 0, 9, 18, 27
 N_WORK = 30
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _bracket(table, x):
     """Row index and fraction of altitude ``x`` in ``table[:, 0]`` (held at both ends)."""
     n = table.shape[0]
@@ -56,7 +56,7 @@ def _bracket(table, x):
     return lo, (x - table[lo, 0]) / (table[lo + 1, 0] - table[lo, 0])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _axis_rms_length(k, table, coef, i, f):
     """rms K and filter length l of axis k (0 u, 1 v, 2 w, 3 p) at the altitude of table row i + f."""
     c = 3 if k == 3 else k + 1
@@ -70,7 +70,7 @@ def _axis_rms_length(k, table, coef, i, f):
     return rms, 4.0 * b / math.pi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _exp_divided_differences(coef, k, n, h):
     """Divided differences of exp(lambda h) over the poles of axis k (equal ones adjacent): Putzer's
     coefficients of exp(A0 h) = d1 I + d2 (A0 - l1 I) + d3 (A0 - l1 I)(A0 - l2 I)."""
@@ -90,7 +90,7 @@ def _exp_divided_differences(coef, k, n, h):
     return e1, d2, d3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _output(k, state, at, table, coef, i, f):
     n = int(coef[k, C_ORDER])
     if n == 0:
@@ -103,7 +103,7 @@ def _output(k, state, at, table, coef, i, f):
     return rms * s
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _advance_axis(k, state, at, noise, start, V, row, frac, dt, table, coef, work, reuse):
     """Exact discretisation of axis k over dt (V, l frozen at the step start); returns the gust at
     the step start and writes the state at the step end. work: 30 floats of scratch
@@ -137,7 +137,7 @@ def _advance_axis(k, state, at, noise, start, V, row, frac, dt, table, coef, wor
     return rms * out
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _transition(k, coef, n, h, work):
     """Phi = exp(A0 h) and the factor U of Qd (Qd = U U^T) of axis k into ``work``."""
     d1, d2, d3 = _exp_divided_differences(coef, k, n, h)
@@ -173,7 +173,7 @@ def _transition(k, coef, n, h, work):
             work[W_U + MAX_ORDER * i + j] = s / d if d > 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def init_gusts(state, noise, coef, at=0, start=0):
     """Start the filters in their stationary distribution: x = chol(P0) n per axis.
 
@@ -199,7 +199,7 @@ def init_gusts(state, noise, coef, at=0, start=0):
     return state
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def gust_outputs(state, h, table, coef, at=0):
     """The gusts (u_g, v_g, w_g [m/s], p_g [rad/s]) of the filter state at altitude h [m].
 
@@ -219,7 +219,7 @@ def gust_outputs(state, h, table, coef, at=0):
             _output(2, state, at, table, coef, i, f), _output(3, state, at, table, coef, i, f))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def advance_gusts(state, V, h, dt, noise, table, coef, at=0, start=0):
     """One step of every gust filter: returns (u_g, v_g, w_g, p_g) at the step start.
 

@@ -77,14 +77,14 @@ N_AUX = 16
 DEG = math.pi / 180.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _lerp(grid, table, x):
     """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends."""
     lo, hi, f = rb._mach_cell(grid, x)
     return table[lo] + f * (table[hi] - table[lo])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _uniform(x0, dx, row, x):
     """Linear interpolation on the uniform grid x0 + k dx, held at the ends."""
     n = row.shape[0]
@@ -97,7 +97,7 @@ def _uniform(x0, dx, row, x):
     return row[i] + (u - i) * (row[i + 1] - row[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _actuator(c_raw, d, tau, lim, rate):
     """Position used, its derivative and the saturation flag of one actuator."""
     c = min(max(c_raw, -lim), lim)
@@ -111,7 +111,7 @@ def _actuator(c_raw, d, tau, lim, rate):
     return min(max(d, -lim), lim), dd, sat
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, polar, atm, sched_mach, K,
            q_mach, q_gain, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, ctrl, xdot, aux):
     """Closed-loop derivatives of one run at one stage; ``aux`` gets the recorded algebraic values."""

@@ -110,7 +110,7 @@ ATM_ROWS = ("log_density", "dlog_density_dh", "speed_of_sound", "dspeed_of_sound
 N_ATM = len(ATM_ROWS)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _hermite(atm, row, h0, dh, h):
     """Cubic Hermite interpolation of ``atm[row]`` (slopes in ``atm[row + 1]``) on the grid h0 + k dh;
     linear extrapolation from the end nodes. Generic in the dtype of ``h``."""
@@ -129,7 +129,7 @@ def _hermite(atm, row, h0, dh, h):
             + (-2.0 * t3 + 3.0 * t2) * atm[row, k + 1] + (t3 - t2) * dh * atm[row + 1, k + 1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _mach_cell(aero_mach, mach):
     """Rows ``lo, hi`` and the weight ``f`` of ``hi`` for linear interpolation in Mach (held at the
     ends); ``f`` has the dtype of ``mach``."""
@@ -149,7 +149,7 @@ def _mach_cell(aero_mach, mach):
     return lo, lo + 1, (mach - aero_mach[lo]) / (aero_mach[lo + 1] - aero_mach[lo])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot):
     """Write dx/dt into ``xdot`` (same length and dtype as ``x``); see the module notes.
 
@@ -359,7 +359,7 @@ def rk4(x0, dt, n_steps, record_every, ctrl_values, par, aero_mach, aero, polar_
     j = 1
     for step in range(n_steps):
         c = ctrl_values[step if ctrl_values.shape[0] > 1 else 0]
-        for sg in range(4):  # one call site of the right-hand side
+        for sg in range(4):  # one call site of the inlined right-hand side
             if sg == 0:
                 for i in range(n):
                     xs[i] = x[i]
