@@ -38,8 +38,10 @@ from numba import njit
 from spaceplane.environment.atmosphere import PaperAtmosphere
 
 DEG = math.pi / 180.0
-# The functions are compiled into their callers (plain calls, which LLVM inlines; numba's IR-level
-# inline="always" multiplied the cold-compile time: benchmarks/bench_compile.py), and numba's
+# The functions are compiled into their callers with numba's IR-level inline="always": as plain
+# calls the §6 Monte Carlo cost 16.1 ms CPU per run against 7.3 ms inlined (1000 runs, one thread,
+# measured side by side), for about 15 s more CPU of cold compile (a cold `montecarlo --runs 50`: 40 s
+# against 25 s; the 6-DOF closed-loop kernel, whose compile it multiplied, does not call them). numba's
 # on-disk cache keys a compiled function on its own module's file only: after editing this module,
 # touch the modules that call it (kernels/ascent.py, kernels/qloop.py, simulation/_kernel.py) or
 # delete their __pycache__/*.nbi, or they keep the old code. The numpy error model (inf/nan, no exception
@@ -60,7 +62,7 @@ OK, OUTSIDE_ATMOSPHERE = 0, 1
 
 
 # ---------------------------------------------------------------------------------------- algebra
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def horner(coef, x):
     """Polynomial with ascending coefficients ``coef`` (1-D array) at ``x`` (Horner's rule).
 
@@ -77,7 +79,7 @@ def horner(coef, x):
     return acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def cell(grid, x):
     """Index ``i`` and weight ``w`` of linear interpolation in ``grid``, held constant outside.
 
@@ -108,7 +110,7 @@ def cell(grid, x):
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def row_value(rows, i, w, j):
     """Column ``j`` of the 2-D table ``rows`` interpolated at (i, w) from :func:`cell`.
 
@@ -127,7 +129,7 @@ def row_value(rows, i, w, j):
 
 
 # ---------------------------------------------------------------------------------------- Table 1
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def polar(table, mach, alpha_deg):
     """Table 1: CD (drag factor included) and CL at ``mach`` and ``alpha_deg``.
 
@@ -176,7 +178,7 @@ def polar_batch(table, mach, alpha_deg, cd_out, cl_out):
         cd_out[k], cl_out[k] = polar(table, mach[k], alpha_deg[k])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def interpolated_row(grid, rows, x, out):
     """Row of the 2-D table ``rows`` interpolated at ``x`` in ``grid`` (:func:`cell`) into ``out``;
     returns its length.
@@ -199,7 +201,7 @@ def interpolated_row(grid, rows, x, out):
     return k
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def drag_coefficients(table, mach, out):
     """Table 1's drag polynomial at ``mach`` (drag factor included) into ``out``; returns its length.
 
@@ -216,7 +218,7 @@ def drag_coefficients(table, mach, out):
 
 
 # ---------------------------------------------------------------------------------------- thrust
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def ramped_thrust(t, ramp_s, initial_thrust, max_thrust_now):
     """Eq (14): ``T = T_I + t/t_ramp (T_max - T_I)`` for ``t < t_ramp``, ``T_max`` after.
 
@@ -236,7 +238,7 @@ def ramped_thrust(t, ramp_s, initial_thrust, max_thrust_now):
     return max_thrust_now + 0.0 * initial_thrust
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def separable_rational(factor, h, mach):
     """Eq (12) or (13): ``scale A(h [km]) B(M)``, A and B ratios of polynomials.
 
@@ -257,7 +259,7 @@ def separable_rational(factor, h, mach):
 
 
 # ---------------------------------------------------------------------------------------- motion
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def point_mass_rates(thrust, alpha, CD, CL, isp, V, nu, m, Q, S, g, R):
     """Eqs (1), (2), (4) (§6: (38), (39), (40)) and the kinematics: (V', nu', m', h', x').
 
@@ -287,7 +289,7 @@ def point_mass_rates(thrust, alpha, CD, CL, isp, V, nu, m, Q, S, g, R):
     return Vdot, nudot, -thrust / (isp * g), V * sn, V * cn
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def dynamic_pressure_rate(V, nu, Q, scale_height, Vdot):
     """Eq (3), erratum applied: ``Q' = -(V/h_s) Q sin nu + rho V V'`` with rho = 2Q/V^2 (eq 8).
 
@@ -304,7 +306,7 @@ def dynamic_pressure_rate(V, nu, Q, scale_height, Vdot):
 
 
 # ---------------------------------------------------------------------------------------- atmosphere
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def flight_state(atm, V, Q):
     """Altitude, density, Mach number and scale height of flight at speed V with dynamic pressure Q.
 
@@ -344,7 +346,7 @@ def flight_state(atm, V, Q):
 
 
 # ---------------------------------------------------------------------------------------- eq (15')
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _f_and_derivatives(thrust, cd, k, QS, need, a):
     c = 0.0
     dc = 0.0
@@ -362,7 +364,7 @@ def _f_and_derivatives(thrust, cd, k, QS, need, a):
 CONVERGED, NOT_CONVERGED, NOT_CONVEX = 0, 1, 2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def constant_q_alpha(thrust, cd, k, QS, need):
     """Eq (15'): the angle of attack [deg] above the drag minimum with T cos a - Q S CD(a) = need.
 

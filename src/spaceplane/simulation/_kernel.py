@@ -54,7 +54,7 @@ DEG = math.pi / 180.0
 # wherever they execute.
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _uniform_cell(x0, dx, n, x):
     """Cell index and fraction of ``x`` on the uniform grid x0 + k dx, k < n (clamped to the ends)."""
     u = (x - x0) / dx
@@ -66,7 +66,7 @@ def _uniform_cell(x0, dx, n, x):
     return i, u - i
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _atmos(atm_h0, atm_dh, atm, h):
     """From the uniform altitude table ``atm`` (rows: log rho, a, sigma_w, thrust and Isp altitude
     factors): density, speed of sound, gust intensity, A(h) of eq (12), C(h) of eq (13)."""
@@ -79,7 +79,7 @@ def _atmos(atm_h0, atm_dh, atm, h):
     return rho, a, sig, th, ih
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _lerp_uniform(x0, dx, table, x):
     """Linear interpolation in a table on a uniform grid (held constant outside it)."""
     if table.shape[0] == 1:
@@ -88,14 +88,14 @@ def _lerp_uniform(x0, dx, table, x):
     return table[i] + f * (table[i + 1] - table[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _machtab(m0, dm, mtab, mach):
     """The Mach factors B(M) of eq (12) and D(M) of eq (13) from their uniform table."""
     i, f = _uniform_cell(m0, dm, mtab.shape[1], mach)
     return mtab[0, i] + f * (mtab[0, i + 1] - mtab[0, i]), mtab[1, i] + f * (mtab[1, i + 1] - mtab[1, i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _schedule(r, runs, design_mach, mach, Ast, bst, cst, kst):
     """Eq (35)'s matrices and eq (22)'s gains of run r at ``mach`` (linear in Mach, clamped)."""
     im, wm = cell(design_mach, mach)
@@ -110,7 +110,7 @@ def _schedule(r, runs, design_mach, mach, Ast, bst, cst, kst):
     kst[1] = K[r, 0, 1] if one else K[r, im, 1] + wm * (K[r, im + 1, 1] - K[r, im, 1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     """Derivatives of one run's state; ``aux`` receives the recorded algebraic variables.
 
@@ -167,7 +167,7 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     aux[7] = nu
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gust(mode, y, r, V, gust_z, cell_m, field, field_dx, sigma):
     """Disturbing angle of attack (eq 34) for run r at the state y (zero-order hold per step)."""
     if mode == 0:
