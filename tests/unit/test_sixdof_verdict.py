@@ -4,7 +4,7 @@ summaries: each condition of the verdict switched on alone, for limits that are 
 import numpy as np
 import pytest
 
-from spaceplane.report.sections.sixdof import high_mach, yaw_verdict
+from spaceplane.simulation.yaw_axis import high_mach, yaw_verdict
 
 MACH = 1.0 + 0.25 * (np.arange(44) + 0.5)  # the kernel's demand bins (DEMAND_BINS)
 RUNS = 4

@@ -79,6 +79,13 @@ SUM_NAMES = ("final_time_s", "final_mach", "completed", "max_abs_elevator_deg", 
 N_SUM = len(SUM_NAMES)
 N_AUX = 16
 DEG = math.pi / 180.0
+#: A run is lost (and stops) when |alpha - alpha_c| [rad], |q| [rad/s], |beta| [rad] or |Phi| [rad]
+#: reaches these, or the altitude falls below LOST_H_M [m].
+LOST_ALPHA_RAD = 1.0
+LOST_Q_RADPS = 10.0
+LOST_BETA_RAD = 0.5
+LOST_PHI_RAD = 1.4
+LOST_H_M = -1000.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -438,8 +445,9 @@ def _simulate_runs(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
                     done = True
                     stop = True
                     break
-                if not (abs(aux[2] - aux[3]) < 1.0 and abs(x[rb.I_Q]) < 10.0 and abs(aux[4]) < 0.5
-                        and abs(aux[5]) < 1.4 and x[rb.I_H] > -1000.0 and math.isfinite(x[rb.I_U])):
+                if not (abs(aux[2] - aux[3]) < LOST_ALPHA_RAD and abs(x[rb.I_Q]) < LOST_Q_RADPS
+                        and abs(aux[4]) < LOST_BETA_RAD and abs(aux[5]) < LOST_PHI_RAD and x[rb.I_H] > LOST_H_M
+                        and math.isfinite(x[rb.I_U])):
                     summary[r, 0] = t
                     summary[r, 1] = mach
                     stop = True

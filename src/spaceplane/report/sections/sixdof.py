@@ -3,158 +3,21 @@ the paper's §7 future work)."""
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
 from spaceplane.errors import SpaceplaneError
-from spaceplane.kernels.closedloop import SUM_NAMES
+from spaceplane.kernels.closedloop import LOST_ALPHA_RAD, LOST_BETA_RAD, LOST_PHI_RAD, LOST_Q_RADPS
 from spaceplane.plots.sixdof import plot_demand_envelopes
 from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
-from spaceplane.simulation.sixdof_ascent import DEMAND_BINS, prepare_sixdof, run_batch_sixdof
+from spaceplane.simulation.sixdof_ascent import prepare_sixdof
+from spaceplane.simulation.yaw_axis import campaign_statistics, high_mach, yaw_verdict
 
 TITLE = "6-DOF ascent in turbulence (the paper's future work)"
 #: The title for a vehicle without the paper's published data.
 TITLE_OTHER = "6-DOF ascent in turbulence"
 RUNS = 200
 SEVERITIES = ("light", "moderate", "severe")
-#: "High Mach numbers" of §7: the upper half of the vehicle's flown Mach range (the NAL Spaceplane,
-#: 1.33 to 12: Mach 6.7 on, where its dutch roll and spiral are unstable, §4.2).
-HIGH_MACH_FRACTION = 0.5
-#: The closed-loop kernel's loss criterion on the bank angle [rad] (spaceplane.kernels.closedloop).
-LOST_PHI_RAD = 1.4
-LOST_BETA_RAD = 0.5
-SURFACES = ("elevator", "aileron", "rudder")
-
-
-def campaign_statistics(setups, runs: int, seed: int) -> dict:
-    """Monte Carlo of each prepared case: saturation and stability fractions and demand envelopes.
-
-    Parameters
-    ----------
-    setups : Mapping[tuple, SixDofSetup]
-        (gains, severity) -> setup.
-    runs : int
-        Runs per case (seeds ``seed .. seed + runs - 1``).
-    seed : int
-        First seed.
-    """
-    d0, ddm, nd = DEMAND_BINS
-    centres = d0 + ddm * (np.arange(nd) + 0.5)
-    out = {"mach": centres, "cases": {}}
-    col = {k: SUM_NAMES.index(k) for k in SUM_NAMES}
-    for key, setup in setups.items():
-        rngs = [np.random.default_rng(seed + i) for i in range(runs)]
-        summ, _, _, demand = run_batch_sixdof(setup, rngs, record=False, chunk=32)
-        saturated_bins = demand[:, :, 3:6] > 0.5  # (runs, bins, surface): at a limit in that bin
-        demand = np.where(demand[:, :, :3] > 0, demand[:, :, :3], np.nan)
-        sat = {s: summ[:, col[f"saturated_{s}"]] for s in SURFACES}
-        completed = summ[:, col["completed"]] > 0.5
-        rolled = ~completed & (summ[:, col["max_abs_phi_deg"]] >= np.degrees(LOST_PHI_RAD) * (1 - 1e-9))
-        slipped = ~completed & (summ[:, col["max_abs_beta_deg"]] >= np.degrees(LOST_BETA_RAD) * (1 - 1e-9))
-        with warnings.catch_warnings():  # bins no run reached are NaN
-            warnings.simplefilter("ignore", RuntimeWarning)
-            env = {s: (np.nanmedian(demand[:, :, j], 0), np.nanpercentile(demand[:, :, j], 95, 0),
-                       np.nanmax(demand[:, :, j], 0)) for j, s in enumerate(("elevator", "aileron", "rudder"))}
-        out["cases"][key] = {
-            "p_saturated": {s: float(np.mean(f > 0)) for s, f in sat.items()},
-            "mean_time_saturated": {s: float(np.mean(f)) for s, f in sat.items()},
-            "p_unstable": float(np.mean(~completed)),
-            "p_lost_phi": float(np.mean(rolled)),
-            "p_lost_beta": float(np.mean(slipped)),
-            "max_rudder_deg": float(np.max(summ[:, col["max_abs_rudder_deg"]])),
-            "max_aileron_deg": float(np.max(summ[:, col["max_abs_aileron_deg"]])),
-            "max_beta_deg": float(np.max(summ[:, col["max_abs_beta_deg"]])),
-            "max_phi_deg": float(np.max(summ[:, col["max_abs_phi_deg"]])),
-            "envelope": env,
-            "saturated_bins": saturated_bins,
-            "limits_deg": setup.limits_deg,
-            "mach_range": (float(setup.base.initial.mach), float(setup.base.mach_final)),
-        }
-    return out
-
-
-def high_mach(stats) -> float:
-    """Lower edge of the "high Mach numbers" of §7 for the campaign's vehicle.
-
-    Parameters
-    ----------
-    stats : dict
-        From :func:`campaign_statistics`.
-    """
-    lo = min(c["mach_range"][0] for c in stats["cases"].values())
-    hi = max(c["mach_range"][1] for c in stats["cases"].values())
-    return lo + HIGH_MACH_FRACTION * (hi - lo)
-
-
-def yaw_verdict(stats, mach_high: float) -> dict:
-    """The plain answer to §7 from the campaign numbers: is the yaw-axis control sufficient at high Mach?
-
-    Sufficient only if, in every case (gains x severity): some run reaches ``mach_high``; no run is
-    lost (anywhere along the ascent: the lateral motion must survive the climb to get there); and at
-    Mach >= ``mach_high`` no run's rudder command reaches the rudder's position limit and no run has
-    the rudder at a position or rate limit. Nothing here depends on the vehicle beyond the numbers.
-
-    Parameters
-    ----------
-    stats : dict
-        From :func:`campaign_statistics` (or the same keys: ``mach`` bin centres; per case
-        ``envelope[surface]`` = (median, p95, max) per bin, ``saturated_bins`` (runs, bins, 3),
-        ``limits_deg``, ``p_unstable``, ``p_lost_phi``, ``p_lost_beta``).
-    mach_high : float
-        Lower edge of "high Mach numbers".
-
-    Returns
-    -------
-    dict
-        ``sufficient``; ``reasons`` (why not, one string each); per surface (aileron, rudder) at high
-        Mach the largest command as a fraction of its position limit (``peak_ratio``) with its case
-        (``peak_case``) and the largest fraction of runs of a case at a limit (``p_saturated``);
-        ``p_lost`` (largest over the cases) and ``unreached`` (cases with no run at high Mach).
-    """
-    hi = np.asarray(stats["mach"]) >= mach_high
-    out = {"sufficient": True, "reasons": [], "mach_high": float(mach_high), "unreached": [], "p_lost": 0.0}
-    for j, surface in ((1, "aileron"), (2, "rudder")):
-        out[surface] = {"peak_ratio": 0.0, "peak_case": None, "p_saturated": 0.0, "p_saturated_case": None}
-    for key, c in stats["cases"].items():
-        peaks = np.asarray(c["envelope"]["rudder"][2])[hi]
-        if not np.any(np.isfinite(peaks)):
-            out["unreached"].append(key)
-            continue
-        for j, surface in ((1, "aileron"), (2, "rudder")):
-            o = out[surface]
-            m = np.asarray(c["envelope"][surface][2])[hi]
-            ratio = float(np.nanmax(m)) / c["limits_deg"][surface][0] if np.any(np.isfinite(m)) else 0.0
-            if o["peak_case"] is None or ratio > o["peak_ratio"]:
-                o["peak_ratio"], o["peak_case"] = ratio, key
-            bins = np.asarray(c["saturated_bins"])[:, hi, j]
-            p = float(np.mean(np.any(bins, axis=1))) if bins.size else 0.0
-            if o["p_saturated_case"] is None or p > o["p_saturated"]:
-                o["p_saturated"], o["p_saturated_case"] = p, key
-    cases = list(stats["cases"].values())
-    worst = max(cases, key=lambda c: c["p_unstable"]) if cases else None
-    out["p_lost"] = float(worst["p_unstable"]) if worst else 0.0
-    r = out["rudder"]
-    if not cases:
-        out["reasons"].append("no case was flown")
-    if out["unreached"]:
-        out["reasons"].append("no run of the " + ", ".join(f"{g}/{s}" for g, s in out["unreached"])
-                              + f" case(s) reaches Mach {mach_high:.3g}")
-    if out["p_lost"] > 0.0:
-        key = next(k for k, c in stats["cases"].items() if c is worst)
-        out["reasons"].append(f"{100 * out['p_lost']:.1f} % of the runs of the {key[0]}/{key[1]} case are lost "
-                              f"({100 * worst['p_lost_phi']:.1f} % on |Φ|, {100 * worst['p_lost_beta']:.1f} % on |β|, "
-                              f"{100 * max(0.0, worst['p_unstable'] - worst['p_lost_phi'] - worst['p_lost_beta']):.1f} % "
-                              "on α, q or the final Mach number)")
-    if r["peak_ratio"] >= 1.0:
-        out["reasons"].append(f"the rudder command reaches {100 * r['peak_ratio']:.0f} % of its position limit "
-                              f"({r['peak_case'][0]}/{r['peak_case'][1]})")
-    if r["p_saturated"] > 0.0:
-        out["reasons"].append(f"{100 * r['p_saturated']:.1f} % of the runs of the {r['p_saturated_case'][0]}/"
-                              f"{r['p_saturated_case'][1]} case have the rudder at a position or rate limit there")
-    out["sufficient"] = not out["reasons"]
-    return out
 
 
 def build(ctx):
@@ -225,8 +88,8 @@ def build(ctx):
     html.append(f"<p><b>The answer to §7.</b> With the stated actuator limits the yaw-axis control is {answer} at "
                 f"high Mach numbers (Mach ≥ {mh:.3g}, the upper half of the flown Mach range).{why}{figures_hi} "
                 f"At most {100 * vd['p_lost']:.1f} % of the runs of a case are lost anywhere along the ascent "
-                f"(a run is lost when α departs from α_c by 1 rad, |q| exceeds 10 rad/s, |β| {LOST_BETA_RAD:g} rad "
-                f"({np.degrees(LOST_BETA_RAD):.1f}°) or |Φ| {LOST_PHI_RAD:g} rad ({np.degrees(LOST_PHI_RAD):.1f}°), "
+                f"(a run is lost when α departs from α_c by {LOST_ALPHA_RAD:g} rad, |q| exceeds "
+                f"{LOST_Q_RADPS:g} rad/s, |β| {LOST_BETA_RAD:g} rad ({np.degrees(LOST_BETA_RAD):.1f}°) or |Φ| {LOST_PHI_RAD:g} rad ({np.degrees(LOST_PHI_RAD):.1f}°), "
                 "or the final Mach number is not reached). The verdict needs, in every case, runs that reach high "
                 "Mach, no lost run, and no rudder command at or beyond its position limit nor a rudder at a position "
                 "or rate limit there. A saturated step is one where the command is beyond the position limit or the "
