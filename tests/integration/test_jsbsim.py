@@ -93,6 +93,7 @@ def _cli_roots(args, capsys) -> dict:
             if "eigenvalues" in v}
 
 
+@pytest.mark.parametrize("sas_alpha", ["row", "held"])
 def test_cli_export_loads_in_jsbsim_without_warning(tmp_path, capfd, sas_alpha):
     out = tmp_path / "jsb"
     assert main(["export", "jsbsim", "--gains", "step1", "--mach", "4", "--sas-alpha", sas_alpha,
