@@ -205,7 +205,7 @@ def main_sixdof(runs: int = 400) -> int:
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start; numba kernel warm")
     seeds = run_seed(campaign.seed, np.arange(runs))
     t0 = time.perf_counter()
-    bare = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False, chunk=64)[0]
+    bare = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False)[0]
     bare_rate = runs / (time.perf_counter() - t0)
     cpu0 = time.process_time()
     r = run_campaign(campaign, runs=runs, setup=setup)

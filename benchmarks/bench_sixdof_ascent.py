@@ -64,7 +64,7 @@ def main(argv=None) -> int:
     ok &= t6 <= 0.050
     seeds = list(range(args.runs))
     t0 = time.perf_counter()
-    local = run_batch_sixdof(setup, [np.random.default_rng(s) for s in seeds], record=False, chunk=32)[0]
+    local = run_batch_sixdof(setup, [np.random.default_rng(s) for s in seeds], record=False)[0]
     rate = args.runs / (time.perf_counter() - t0)
     print(f"campaign in-process (2 threads): {rate:.0f} runs/s (target >= 50)")
     ok &= rate >= 50

@@ -252,7 +252,7 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _simulate_runs(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach,
+def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach,
                    q_gain_all, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef,
                    gust_z, ext,
                    dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand):
@@ -477,8 +477,8 @@ def _simulate_runs(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
     return summary, history, n_rec, demand
 
 
-#: Positions of the arguments of :func:`_simulate_runs` with one row per run (sliced into chunks of runs).
-_PER_RUN = frozenset(i for i, name in enumerate(inspect.signature(_simulate_runs.py_func).parameters)
+#: Positions of the arguments of :func:`simulate_serial` with one row per run (sliced into chunks of runs).
+_PER_RUN = frozenset(i for i, name in enumerate(inspect.signature(simulate_serial.py_func).parameters)
                      if name in ("x0", "par_all", "cl_all", "K_all", "q_gain_all", "noise", "gust_z"))
 
 
@@ -486,7 +486,7 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
                    q_gain_all, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef,
                    gust_z, ext,
                    dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand):
-    """Integrate every run of the batch: :func:`_simulate_runs` over chunks of runs on threads.
+    """Integrate every run of the batch: :func:`simulate_serial` over chunks of runs on threads.
 
     ``numba.get_num_threads()`` threads (``numba.set_num_threads`` sets it); the compiled kernel
     releases the GIL, so the chunks run in parallel. Each run reads only its own rows, so the results
@@ -496,27 +496,43 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
     ----------
     x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach, q_gain_all,
     ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef, gust_z, ext, dt,
-    t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand : as :func:`_simulate_runs`
+    t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand : as :func:`simulate_serial`
 
     Returns
     -------
-    summary, history, n_rec, demand : as :func:`_simulate_runs`
+    summary, history, n_rec, demand : as :func:`simulate_serial`
     """
     args = (x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all, sched_mach, K_all, q_mach, q_gain_all,
             ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef, gust_z, ext,
             dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand)
     R = x0.shape[0]
-    n_threads = max(1, min(get_num_threads(), R))
-    if n_threads == 1:
-        return _simulate_runs(*args)
-    size = -(-R // (4 * n_threads))  # a few chunks per thread: runs that stop early leave no thread idle
+    size = max(1, -(-R // (4 * get_num_threads())))  # a few chunks per thread: runs that stop early leave none idle
 
     def chunk(lo):
-        return _simulate_runs(*(a[lo:lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
+        return simulate_serial(*(a[lo:lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
 
+    parts = map_on_threads(chunk, range(0, R, size))
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(4))
+
+
+def map_on_threads(fn, items) -> list:
+    """``[fn(item) for item in items]``, on ``numba.get_num_threads()`` threads.
+
+    For functions that spend their time in :func:`simulate_serial` (which releases the GIL). On an
+    interrupt, the items not yet started are dropped, not run.
+
+    Parameters
+    ----------
+    fn : callable
+        Called once per item, results returned in the order of ``items``.
+    items : iterable
+    """
+    items = list(items)
+    n_threads = max(1, min(get_num_threads(), len(items)))
+    if n_threads == 1:
+        return [fn(item) for item in items]
     pool = ThreadPoolExecutor(n_threads)
     try:
-        parts = list(pool.map(chunk, range(0, R, size)))
-    finally:  # on an interrupt, the chunks not started are dropped, not flown
+        return list(pool.map(fn, items))
+    finally:  # on an interrupt, the items not started are dropped, not run
         pool.shutdown(wait=True, cancel_futures=True)
-    return tuple(np.concatenate([p[k] for p in parts]) for k in range(4))

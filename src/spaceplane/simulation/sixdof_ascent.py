@@ -254,9 +254,15 @@ def initial_state(setup: SixDofSetup) -> np.ndarray:
     return state_from_paper(z, init.mass_kg, ck.N_STATE - rb.N_RIGID)
 
 
-def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 16, mass_scale=None, thrust_scale=None,
+def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 4, mass_scale=None, thrust_scale=None,
                      gain_scale=None, q_gain_scale=None):
-    """Integrate one batch (one Generator per run), in chunks of ``chunk`` runs (noise memory).
+    """Integrate one batch (one Generator per run), in chunks of ``chunk`` runs on threads.
+
+    Each chunk draws its runs' gust normals and flies them on one of ``numba.get_num_threads()``
+    threads (:func:`spaceplane.kernels.closedloop.map_on_threads`), so the draws run in parallel too
+    and a chunk's normals (about 2 MB per Dryden run) stay small: 200 moderate Dryden runs flew at
+    31-36 runs/s in chunks of 32 and 43-51 in chunks of 8, on 2 idle cores. A run's result does not
+    depend on the chunk or thread count.
 
     Parameters
     ----------
@@ -266,7 +272,7 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 16, 
     record : bool
         Record time histories.
     chunk : int
-        Runs per kernel call.
+        Runs per kernel call (per thread task).
     mass_scale, thrust_scale, gain_scale, q_gain_scale : array_like, optional
         Per-run factors on the initial mass, the maximum thrust, K1..K6 and the Q controller's K(M).
 
@@ -275,7 +281,7 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 16, 
     summary : ndarray (R, N_SUM)
     history : ndarray (R, n, N_REC) or None
     n_rec : ndarray (R,)
-    demand : ndarray (R, n_bins, 3)
+    demand : ndarray (R, n_bins, 6)
     """
     from spaceplane.environment.gust_filters import gust_filter_parameters, gust_noise
     from spaceplane.simulation.ascent import gust_arrays
@@ -298,8 +304,7 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 16, 
     ff_mach = np.ascontiguousarray(base.ff_mach)
     ff_alpha = np.ascontiguousarray(base.ff_alpha)
     d0, ddm, nd = DEMAND_BINS
-    parts = []
-    for start in range(0, R, chunk):
+    def fly(start):  # one chunk: its gust normals drawn on its own thread, then the compiled loop
         idx = range(start, min(R, start + chunk))
         sub = [rngs[i] for i in idx]
         gf = setup.gusts
@@ -314,12 +319,14 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 16, 
         K = setup.K[None] * gs[list(idx)][:, None, None]
         qg = base.q_gain[None] * qs[list(idx)][:, None]
         par = np.tile(m.par, (len(sub), 1))
-        parts.append(ck.simulate_batch(
+        return ck.simulate_serial(
             X0, par, m.aero_mach, m.aero, m.polar_mach, m.polar, m.atm, cl, setup.schedule.mach, K, base.q_mach,
             qg, ff_mach, ff_alpha, float(atm_h0), float(atm_dh), env, float(mm0), float(mdm), mtab, noise,
             g_table, g_coef, gz,
             np.zeros((1, 3)), base.dt, base.t_max, base.mach_final, base.record_every if record else 10**12,
-            n_record, d0, ddm, nd))
+            n_record, d0, ddm, nd)
+
+    parts = ck.map_on_threads(fly, range(0, R, chunk))
     summary = np.concatenate([p[0] for p in parts])
     hist = np.concatenate([p[1] for p in parts]) if record else None
     return summary, hist, np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts])

@@ -39,7 +39,7 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
     col = {k: SUM_NAMES.index(k) for k in SUM_NAMES}
     for key, setup in setups.items():
         rngs = [np.random.default_rng(seed + i) for i in range(runs)]
-        summ, _, _, demand = run_batch_sixdof(setup, rngs, record=False, chunk=32)
+        summ, _, _, demand = run_batch_sixdof(setup, rngs, record=False)
         saturated_bins = demand[:, :, 3:6] > 0.5  # (runs, bins, surface): at a limit in that bin
         demand = np.where(demand[:, :, :3] > 0, demand[:, :, :3], np.nan)
         sat = {s: summ[:, col[f"saturated_{s}"]] for s in SURFACES}
