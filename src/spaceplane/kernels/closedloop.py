@@ -506,7 +506,9 @@ def simulate_batch(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all,
             ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, noise, g_table, g_coef, gust_z, ext,
             dt, t_max, mach_final, record_every, n_record, demand_m0, demand_dm, n_demand)
     R = x0.shape[0]
-    size = max(1, -(-R // (4 * get_num_threads())))  # a few chunks per thread: runs that stop early leave none idle
+    if R <= 1:  # nothing to share out (and an empty batch gives empty arrays)
+        return simulate_serial(*args)
+    size = -(-R // (4 * get_num_threads()))  # a few chunks per thread: runs that stop early leave none idle
 
     def chunk(lo):
         return simulate_serial(*(a[lo:lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
