@@ -16,6 +16,7 @@ import numba
 import pytest
 from scipy.linalg import expm
 
+from tests.acceptance.doublets import doublet
 from spaceplane.control.schedule import design_schedule
 from spaceplane.dynamics.modes import analyse_modes, reference_conditions
 from spaceplane.dynamics.sixdof import sixdof_model
@@ -39,11 +40,7 @@ CHECK = {"elevator": (("alpha_deg", "alpha"), ("q_degps", "q"), ("theta_deg", "t
 
 
 def _doublet(surface, amplitude_deg=0.1):
-    u = np.zeros((N, 3))
-    k = int(round(1.0 / DT))
-    u[:k, COL[surface]] = amplitude_deg * DEG
-    u[k:2 * k, COL[surface]] = -amplitude_deg * DEG
-    return u
+    return doublet(N, 3, COL[surface], DT, amplitude_deg)
 
 
 def _linear_closed_loop(lin, K, tau, commands):

@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from tests.acceptance.doublets import doublet
 from spaceplane.dynamics.modes import analyse_modes, reference_conditions
 from spaceplane.dynamics.sixdof import FULL_STATES, paper_jacobian, paper_states, sixdof_model
 
@@ -35,11 +36,7 @@ LAT = ("beta", "p", "r", "phi")
 
 
 def _doublet(surface, amplitude_deg=0.1):
-    u = np.zeros((N, 4))
-    k = int(round(1.0 / DT))
-    u[:k, SURFACE[surface]] = amplitude_deg * DEG
-    u[k:2 * k, SURFACE[surface]] = -amplitude_deg * DEG
-    return u
+    return doublet(N, 4, SURFACE[surface], DT, amplitude_deg)
 
 
 def _step(A, B):
