@@ -78,3 +78,21 @@ def test_console_script_help_is_fast_and_lazy():
 def test_subcommand_help_states_units(capsys):
     code, out, _ = run(["trajectory", "--help"], capsys)
     assert code == 0 and "[kPa]" in out and "kN" in out
+
+
+def test_simulate_point_mass_option_reaches_the_simulation(nal, capsys):
+    """--point-mass reference is §6 with each gust counted once (tests/unit/test_section6_point_mass.py):
+    the CLI gives the library's numbers for both forms, and the printed form's Q deviation is larger."""
+    from spaceplane.simulation.ascent import simulate_ascent
+
+    q = {}
+    for form in ("perturbed", "reference"):
+        code, out, err = run(["simulate", "--seed", "0", "--point-mass", form, "--json"], capsys)
+        assert code == 0, err
+        doc = json.loads(out)
+        assert doc["options"]["point_mass"] == form
+        q[form] = doc["max_abs_q_deviation_percent"]
+        assert q[form] == simulate_ascent(nal, seed=0, run=0, point_mass=form).max_abs_q_deviation_percent
+    assert q["perturbed"] > 1.5 * q["reference"]
+    code, _, err = run(["simulate", "--point-mass", "alpha"], capsys)
+    assert code == 2 and "--point-mass" in err

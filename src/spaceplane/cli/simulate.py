@@ -38,6 +38,10 @@ def _severity(value):
 @click.option("--feedforward", type=click.Choice(["reference", "initial"]), default="reference", show_default=True,
               help="Angle-of-attack offset of the Q controller: the reference ascent's alpha(M), or eq (33)'s "
                    "alpha at Mach 1.33.")
+@click.option("--point-mass", type=click.Choice(["perturbed", "reference"]), default="perturbed", show_default=True,
+              help="--dof 3: eqs (38)-(39) as printed (thrust at alpha, airloads at alpha*: the gusts' lift and "
+                   "drag act twice with eqs 43-44), or the point mass at alpha_c and the reference state (each "
+                   "gust once, as the 6-DOF model).")
 @click.option("--dt", type=Number(1e-3, 1.0, unit="s"), default=0.04, show_default=True,
               help="Integration step [s] (RK4, fixed), 0.001 <= dt <= 1 and at most 2.5/|lambda| of the augmented "
                    "vehicle's fastest mode (RK4 is stable for |lambda dt| <= 2.5 in the left half-plane; about "
@@ -52,7 +56,7 @@ def _severity(value):
 @reference_option
 @json_option
 @out_option("the figures (PNG) and the time histories (CSV)")
-def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof, gains, earth, reference, as_json,
+def command(vehicle, seed, run_index, turbulence, severity, feedforward, point_mass, dt, dof, gains, earth, reference, as_json,
             out_dir):
     """Simulate the stability-augmented ascent with the dynamic-pressure controller.
 
@@ -68,7 +72,7 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof
         return
     conditions = conditions_for(v, reference)
     setup = prepare(v, turbulence=turbulence, severity=_severity(severity), dt=dt, feedforward=feedforward,
-                    reference=conditions)
+                    reference=conditions, point_mass=point_mass)
     result = simulate_ascent(v, seed=seed, run=run_index, setup=setup)
     if out_dir:
         # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
@@ -80,10 +84,11 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, dt, dof
             for key, fig in plot_figure_14(result, setup.ascent).items():  # the ascent the simulation followed
                 save(fig, tmp / f"fig{key}.png")
     if as_json:
-        echo_envelope(v, result.summary(), conditions=conditions, options={"severity": _severity(severity)})
+        echo_envelope(v, result.summary(), conditions=conditions, options={"severity": _severity(severity), "point_mass": point_mass})
         return
     s = result.summary()
-    click.echo(f"{v.name}: turbulence {turbulence} ({severity}), seed {seed}, feedforward {feedforward}")
+    click.echo(f"{v.name}: turbulence {turbulence} ({severity}), seed {seed}, feedforward {feedforward}, "
+               f"point mass {point_mass}")
     click.echo(f"  Mach {s['final_mach']:g} at t = {s['final_time_s']:.2f} s; stable: {'yes' if s['stable'] else 'NO'}")
     click.echo(f"  max |elevator| {s['max_abs_elevator_deg']:.3f} deg, max |Q - Q0| {s['max_abs_q_deviation_percent']:.3f} %, "
                f"max |alpha_turb| {s['max_abs_alpha_turb_deg']:.3f} deg")

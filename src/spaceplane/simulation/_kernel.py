@@ -27,10 +27,12 @@ N_STATE = 9
 #: loops take flat tuples only), the design Mach numbers of eq
 #: (35)'s matrices, the Mach numbers of K(M), the feed-forward alpha(M) [rad] on a uniform Mach grid
 #: (first Mach, spacing), the uniform altitude table (first altitude, spacing; rows log rho, a,
-#: sigma_w, thrust and Isp altitude factors) and the uniform Mach table (first Mach, spacing; rows
-#: the thrust and Isp Mach factors).
+#: sigma_w, thrust and Isp altitude factors), the uniform Mach table (first Mach, spacing; rows
+#: the thrust and Isp Mach factors) and the point mass's angle of attack (0: eqs 38-39 as printed,
+#: alpha and alpha*; 1: alpha_c, the perturbations entering through eqs 43-44 only).
 SimulationModel = namedtuple("SimulationModel", "Q0 S g R ramp_s polar_mach polar_cd polar_cl design_mach q_mach "
-                                                "ff_m0 ff_dm ff_alpha atm_h0 atm_dh atm mach_m0 mach_dm mach_table")
+                                                "ff_m0 ff_dm ff_alpha atm_h0 atm_dh atm mach_m0 mach_dm mach_table "
+                                                "pm_at_alpha_c")
 #: Per run (first axis R): the initial state (R, 9), the initial thrust T_I [N], the drag and
 #: maximum-thrust factors, eq (35)'s A (R, n, 4, 4), b and c (R, n, 4), the gains (K1, K2) (R, n, 2)
 #: and K(M) [deg/kPa] (R, nq), the frozen-gust normals (R, cells) and the unit gust field (R, nx).
@@ -136,7 +138,10 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     for _ in range(2):
         alpha = kq * (0.5 * rho * V * V - mod.Q0) + a_ff + da
         ca = math.cos(alpha)
-        V = V0 + du / ca
+        if mod.pm_at_alpha_c > 0.5:
+            V = (V0 * math.cos(alpha - da) + du) / ca
+        else:
+            V = V0 + du / ca
     Q = 0.5 * rho * V * V
     mach = V / a_snd
     alpha_c = alpha - da
@@ -147,10 +152,19 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     thr_m, isp_m = _machtab(mod.mach_m0, mod.mach_dm, mod.mach_table, mach)
     T = ramped_thrust(t, mod.ramp_s, runs.initial_thrust[r], runs.thrust_scale[r] * thr_h * thr_m)
     # polar (Table 1) at the aerodynamic angle of attack alpha* (eq 42), held constant below the
-    # first Mach point; eqs (38), (39), (40), (4)
-    CD, CL = polar(PolarTable(mod.polar_mach, mod.polar_cd, mod.polar_cl), mach, alpha_star / DEG)
-    Vd, nud, md, hd, xd = point_mass_rates(T, alpha, CD * runs.drag_scale[r], CL, isp_h * isp_m, V, nu, m, Q,
-                                           mod.S, mod.g, mod.R)
+    # first Mach point; eqs (38), (39), (40), (4). As printed, the thrust acts at alpha and the
+    # airloads at alpha*: the perturbation lift and drag of d_alpha and d_alpha_turb then act on
+    # nu and V twice, once here and once through eq (35)'s d_theta - d_alpha and d_u (eqs 43-44).
+    # With pm_at_alpha_c the point mass flies the reference at alpha_c and they act once.
+    if mod.pm_at_alpha_c > 0.5:
+        CD, CL = polar(PolarTable(mod.polar_mach, mod.polar_cd, mod.polar_cl), mach, alpha_c / DEG)
+        Vd, nud, md, _, _ = point_mass_rates(T, alpha_c, CD * runs.drag_scale[r], CL, isp_h * isp_m, V0, nu0, m,
+                                             0.5 * rho * V0 * V0, mod.S, mod.g, mod.R)
+        hd, xd = V * math.sin(nu), V * math.cos(nu)
+    else:
+        CD, CL = polar(PolarTable(mod.polar_mach, mod.polar_cd, mod.polar_cl), mach, alpha_star / DEG)
+        Vd, nud, md, hd, xd = point_mass_rates(T, alpha, CD * runs.drag_scale[r], CL, isp_h * isp_m, V, nu, m, Q,
+                                               mod.S, mod.g, mod.R)
     out[0], out[1], out[2], out[3], out[4] = Vd, nud, md, hd, xd
     # eq (35) with eq (22)
     de = kst[0] * da + kst[1] * dq

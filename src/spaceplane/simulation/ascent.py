@@ -225,6 +225,7 @@ class Setup:
     ff_mach: np.ndarray
     ff_alpha: np.ndarray
     feedforward: str
+    point_mass: str
     model: SimulationModel
     dynamic_pressure_Pa: float
     ascent: object
@@ -241,10 +242,13 @@ class Setup:
 
 
 FEEDFORWARDS = ("reference", "initial")
+#: The angle of attack of the point mass of eqs (38)-(39): "perturbed" as printed (thrust at
+#: alpha = alpha_c + d_alpha, airloads at alpha* = alpha + d_alpha_turb), or "reference" (alpha_c).
+POINT_MASSES = ("perturbed", "reference")
 
 
 def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEFAULT_DT_S, record_dt=0.1, reference=None,
-            ascent=None, feedforward="reference") -> Setup:
+            ascent=None, feedforward="reference", point_mass="perturbed") -> Setup:
     """Build the kernel inputs for ``vehicle`` (see :func:`simulate_ascent` for the options).
 
     Parameters
@@ -271,6 +275,8 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
         ="reference"``) follows its alpha(M).
     feedforward : {"reference", "initial"}
         Angle-of-attack offset of the Q controller (see :func:`simulate_ascent`).
+    point_mass : {"perturbed", "reference"}
+        Angle of attack of the point mass of eqs (38)-(39) (see :func:`simulate_ascent`).
     """
     if turbulence not in GUST_MODES:
         raise SpaceplaneError(f"unknown turbulence model {turbulence!r}; use one of {', '.join(GUST_MODES)}")
@@ -278,6 +284,8 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
         raise SpaceplaneError("the time step and the recording interval must be positive")
     if feedforward not in FEEDFORWARDS:
         raise SpaceplaneError(f"unknown feedforward {feedforward!r}; use one of {', '.join(FEEDFORWARDS)}")
+    if point_mass not in POINT_MASSES:
+        raise SpaceplaneError(f"unknown point mass {point_mass!r}; use one of {', '.join(POINT_MASSES)}")
     if vehicle.q_controller is None:
         raise SpaceplaneError(f"vehicle {vehicle.id!r} has no [q_controller] gain table (eq 33)")
     reference = resolve_conditions(vehicle, reference, ascent)
@@ -321,7 +329,8 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
         design_mach=np.ascontiguousarray(plant.mach, dtype=float),
         q_mach=np.asarray(vehicle.q_controller.mach, float), ff_m0=float(ff_mach[0]),
         ff_dm=float(ff_mach[1] - ff_mach[0]) if ff_mach.size > 1 else 1.0, ff_alpha=ff_alpha,
-        atm_h0=0.0, atm_dh=25.0, atm=atm_table, mach_m0=0.0, mach_dm=0.001, mach_table=mach_table)
+        atm_h0=0.0, atm_dh=25.0, atm=atm_table, mach_m0=0.0, mach_dm=0.001, mach_table=mach_table,
+        pm_at_alpha_c=1.0 if point_mass == "reference" else 0.0)
     eig = np.linalg.eigvals(plant.closed_loop())
     fastest = float(np.abs(eig).max())
     if dt * fastest > RK4_STABLE_RADIUS:
@@ -330,7 +339,7 @@ def prepare(vehicle, *, plant=None, turbulence="paper", severity="light", dt=DEF
                               f"vehicle's fastest mode (|lambda| = {fastest:.3g} 1/s)")
     return Setup(vehicle=vehicle, plant=plant, initial=init, q_mach=model.q_mach,
                  q_gain=np.asarray(vehicle.q_controller["K_deg_per_kPa"], float), ff_mach=ff_mach, ff_alpha=ff_alpha,
-                 feedforward=feedforward, model=model, dynamic_pressure_Pa=Q0, ascent=ascent,
+                 feedforward=feedforward, point_mass=point_mass, model=model, dynamic_pressure_Pa=Q0, ascent=ascent,
                  turbulence=turbulence, severity=severity, probability=probability, cell_m=table.dryden_scale_m,
                  distance_m=1.5 * float(ascent.final.downrange_m) + 1e5, dt=float(dt),
                  record_every=max(1, int(round(record_dt / dt))), t_max=3.0 * float(ascent.final.time_s),
@@ -359,15 +368,32 @@ def gust_arrays(setup: Setup, rngs) -> tuple[np.ndarray, np.ndarray, float]:
     return np.zeros((R, 1)), np.zeros((R, 1)), 1.0
 
 
-def run_batch(setup: Setup, rngs, *, A_scale=None, mass_scale=None, thrust_scale=None, drag_scale=None,
-              gain_scale=None, q_gain_scale=None, record=True, A_entry_scale=None, b_scale=None):
+def run_batch(setup: Setup, rngs, **factors):
     """Integrate one batch (one Generator per run); optional per-run dispersion factors.
+
+    Returns (summary (R, k), history (R, n, m) or None, n_recorded (R,)).
+
+    Parameters
+    ----------
+    setup, rngs : Setup, sequence of numpy.random.Generator
+        As :func:`batch_inputs`.
+    factors : keyword arguments
+        The per-run dispersion factors and ``record`` of :func:`batch_inputs`.
+    """
+    runs, stepping = batch_inputs(setup, rngs, **factors)
+    summary, hist, n_rec = simulate_batch(setup.model, runs, stepping)
+    return summary, (hist if factors.get("record", True) else None), n_rec
+
+
+def batch_inputs(setup: Setup, rngs, *, A_scale=None, mass_scale=None, thrust_scale=None, drag_scale=None,
+                 gain_scale=None, q_gain_scale=None, record=True, A_entry_scale=None, b_scale=None):
+    """The kernel's per-run arrays and stepping of one batch (one Generator per run).
 
     ``A_scale`` (R,) multiplies A, b and c of eq (35); ``A_entry_scale`` (R, 4, 4) multiplies A
     entry by entry and ``b_scale`` (R, 4) the elevator column (states alpha, q, u, theta), at every
     design point; the other factors are (R,).
 
-    Returns (summary (R, k), history (R, n, m) or None, n_recorded (R,)).
+    Returns (BatchRuns, Stepping) of :mod:`spaceplane.simulation._kernel`.
 
     Parameters
     ----------
@@ -425,12 +451,11 @@ def run_batch(setup: Setup, rngs, *, A_scale=None, mass_scale=None, thrust_scale
     stepping = Stepping(dt=setup.dt, t_max=setup.t_max, mach_final=setup.mach_final,
                         record_every=setup.record_every if record else 10**12, n_record=n_record,
                         gust_mode=GUST_MODES[setup.turbulence], cell_m=float(setup.cell_m), field_dx=float(fdx))
-    summary, hist, n_rec = simulate_batch(setup.model, runs, stepping)
-    return summary, (hist if record else None), n_rec
+    return runs, stepping
 
 
 def simulate_ascent(vehicle, *, seed: int | None = 0, turbulence="paper", severity="light", plant=None,
-                    dt=DEFAULT_DT_S, record_dt=0.1, reference=None, feedforward="reference",
+                    dt=DEFAULT_DT_S, record_dt=0.1, reference=None, feedforward="reference", point_mass="perturbed",
                     setup: Setup | None = None, run: int | None = None, ascent=None) -> SimulationResult:
     """Simulate the augmented ascent in clear-air turbulence (§6, Fig. 14).
 
@@ -457,6 +482,14 @@ def simulate_ascent(vehicle, *, seed: int | None = 0, turbulence="paper", severi
         (alpha_ref - alpha_I) / K (2.6 % for the NAL Spaceplane, not the paper's "about 1 %");
         ``"reference"`` adds the reference ascent's angle of attack at the current Mach number, so
         that without turbulence the simulation flies the reference trajectory.
+    point_mass : {"perturbed", "reference"}
+        The angle of attack of the point mass of eqs (38)-(39). ``"perturbed"`` is §6 as printed:
+        the thrust at alpha = alpha_c + d_alpha (eq 41) and the airloads at alpha* = alpha +
+        d_alpha_turb (eq 42), while eq (43) adds d_theta - d_alpha and eq (44) d_u, which eq (35)
+        drives with the same perturbation lift and drag, so the gusts act twice on nu and V.
+        ``"reference"`` flies the point mass at alpha_c, the reference of the small-perturbation
+        split, and the perturbations enter through eqs (43)-(44) only (each gust once, as in the
+        6-DOF model).
     setup : Setup, optional
         A prepared setup (from :func:`prepare`), to reuse across runs.
     run : int, optional
@@ -468,7 +501,8 @@ def simulate_ascent(vehicle, *, seed: int | None = 0, turbulence="paper", severi
     if run is not None:
         seed = int(run_seed(int(seed or 0), run)[0])
     setup = setup or prepare(vehicle, plant=plant, turbulence=turbulence, severity=severity, dt=dt,
-                             record_dt=record_dt, reference=reference, feedforward=feedforward, ascent=ascent)
+                             record_dt=record_dt, reference=reference, feedforward=feedforward, ascent=ascent,
+                             point_mass=point_mass)
     rng = np.random.default_rng(seed)
     summary, hist, n_rec = run_batch(setup, [rng])
     return _result(setup, summary[0], hist[0, :n_rec[0]], seed)
@@ -482,5 +516,6 @@ def _result(setup: Setup, s, rows, seed) -> SimulationResult:
         max_abs_q_deviation_percent=float(s[3]), max_abs_alpha_turb_deg=float(s[4]), max_abs_d_alpha_deg=float(s[5]),
         stable=completed and setup.closed_loop_stable, seed=seed,
         options={"turbulence": setup.turbulence, "severity": setup.severity, "feedforward": setup.feedforward,
+                 "point_mass": setup.point_mass,
                  "q0_kPa": setup.dynamic_pressure_Pa / 1e3, "probability": setup.probability,
                  "dt_s": setup.dt, "design_mach": setup.plant.mach.tolist()})
