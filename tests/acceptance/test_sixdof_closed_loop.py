@@ -113,9 +113,11 @@ def test_saturation_counts_a_forced_case(nal):
 
 @pytest.fixture(scope="module")
 def section6_pairs(nal, step1):
+    """(seed, §6 as printed, §6 with the reference split, the 6-DOF) for the paper's frozen gust."""
     setup = prepare_sixdof(nal, turbulence="paper", lateral=False, schedule=step1, earth="curved")
-    return [(seed, simulate_ascent(nal, seed=seed, turbulence="paper"), simulate_sixdof(nal, seed=seed, setup=setup))
-            for seed in (0, 1)]
+    return [(seed, simulate_ascent(nal, seed=seed, turbulence="paper"),
+             simulate_ascent(nal, seed=seed, turbulence="paper", point_mass="reference"),
+             simulate_sixdof(nal, seed=seed, setup=setup)) for seed in (0, 1)]
 
 
 def test_dof6_reproduces_the_section_6_simulation(section6_pairs):
@@ -123,18 +125,15 @@ def test_dof6_reproduces_the_section_6_simulation(section6_pairs):
     constant g): final time within 0.5 s and largest elevator perturbation within 10 % of --dof 3.
     (With mu/r^2 gravity the 6-DOF run arrives 0.55 s early at seed 0: 1 % less g at 30 km.)
 
-    Measured (step 1, dt 0.04 s): seed 0, 546.556 s / 0.967 deg against §6's 546.534 s / 0.996 deg
-    (-2.9 %); seed 1, 546.609 s / 0.933 deg against 546.538 s / 0.944 deg (-1.1 %). The elevator time
-    histories agree to 0.02-0.06 deg rms (their rms 0.1-0.3 deg). What remains: the 6-DOF starts at
-    q = 0 while its trimmed climb pitches at q_ref = 0.12 deg/s (a 0.14 deg elevator transient in
-    the first 2 s that §6, starting on its reference, does not have); its alpha tracks alpha_c with
-    the lag of the placed short period, where §6 is trimmed at alpha_c instantly; and the nonlinear
+    Measured (step 1, dt 0.04 s): seed 0, 546.56 s / 0.963 deg against §6's 546.53 s / 0.996 deg
+    (-3.3 %); seed 1, 546.59 s / 0.934 deg against 546.54 s / 0.944 deg (-1.1 %); over seeds 0-39
+    -0.3 % to -5.4 %. The elevator perturbation comes from eq (35)'s d_alpha, d_q alone, so §6's
+    two point-mass forms give the same. What remains: the 6-DOF's alpha follows alpha_c through the
+    placed short period and the actuators, where §6 is trimmed at alpha_c instantly; the nonlinear
     moments and the flight Mach number's derivatives replace eq (35)'s interpolated matrices (held
-    at Mach 1.5 below it in §6, with Mach 1.5's V0 in the rate terms). Until the feedback acted on
-    the whole pitch rate (K2 q instead of K2 (q - q_ref)), the climb's own 0.12 deg/s gave a standing
-    0.14 deg offset and the 6-DOF maximum was 0.823 deg at seed 0 (-17 %).
+    at Mach 1.5 below it in §6, with Mach 1.5's V0 in the rate terms).
     """
-    for seed, three, six in section6_pairs:
+    for seed, three, _, six in section6_pairs:
         s = six.summary()
         assert s["stable"] and three.stable
         assert abs(s["final_time_s"] - three.final_time_s) < 0.5, (seed, s["final_time_s"], three.final_time_s)
@@ -142,24 +141,32 @@ def test_dof6_reproduces_the_section_6_simulation(section6_pairs):
         assert s["max_abs_beta_deg"] == 0.0 and s["max_abs_phi_deg"] == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="a modelling difference of §6, not of the 6-DOF model: §6's eqs (38)-(39) "
-                   "drive the point mass with alpha* = alpha_c + d_alpha + d_alpha_turb (eqs 41-42) while eq (43) "
-                   "adds d_theta - d_alpha, whose eq (35) carries the same perturbation lift again: the gusts' "
-                   "lift and drag act twice on nu and V. 6-DOF 0.195 / 0.128 % against §6's 0.349 / 0.222 % "
-                   "(seeds 0, 1); §6 with its point mass at alpha_c (counted once): 0.155 / 0.110 %")
-def test_dof6_q_deviation_matches_the_section_6_simulation(section6_pairs):
-    """Largest Q deviation within 10 % of --dof 3 (the acceptance bullet's second quantity).
+def test_dof6_q_deviation_matches_the_section_6_simulation_counting_each_gust_once(section6_pairs):
+    """Largest Q deviation within 10 % of --dof 3 with the reference split (the acceptance bullet's
+    second quantity); §6 as printed is about twice both.
 
-    Measured (step 1, dt 0.04 s, frozen gust): seed 0, 0.195 % against §6's 0.349 % (-44 %); seed 1,
-    0.128 % against 0.222 % (-43 %). Controlled experiment: the §6 kernel with eqs (38)-(39)
-    evaluated at alpha_c (the reference, index 0, the perturbations then entering through eqs 43-44
-    only) gives 0.155 % and 0.110 % with the same elevator maxima (0.996, 0.944 deg) and final times
-    within 0.03 s; the 6-DOF's remaining +26 % / +16 % over that is of the order of its undisturbed
-    run's own Q error (0.061 %, from the start transient and the alpha tracking lag).
+    §6 as printed drives its point mass with the airloads at alpha* and the thrust at alpha
+    (eqs 38-39, 41-42) while eqs (43)-(44) add eq (35)'s perturbations, which carry the same lift and
+    drag: a gust's lift turns the flight path twice and its drag, untilted, slows it
+    (tests/unit/test_section6_point_mass.py). ``point_mass="reference"`` flies the point mass at
+    alpha_c and the reference state and counts each gust once, as the 6-DOF model does.
+
+    Measured (step 1, dt 0.04 s, frozen gust): seed 0, 0.172 % against 0.167 % (+3.2 %), seed 1,
+    0.103 % against 0.094 % (+9.4 %); §6 as printed 0.349 % and 0.222 %. Over seeds 0-39 the 6-DOF
+    is +4.6 % (median) from the reference split, 33 of 40 within 10 %, the largest +22 %, and -41 %
+    to -61 % from §6 as printed. The peaks agree in time; where they exceed 10 % the Q loop's
+    oscillation (period about 40 s, Mach 1.5-1.8) swings about 15 % wider in the 6-DOF with the
+    same d_alpha (within 0.005 deg): its alpha_c reaches alpha through the short period and the
+    actuators (ideal actuators take 1-5 points off), where §6 is trimmed at alpha_c instantly (§6
+    with alpha_c through a 0.3 s first-order lag: 12 % above the 6-DOF, median of 40 seeds).
+    Undisturbed, the 6-DOF's Q error is 0.020 % (§6: 0.012 %).
     """
-    for seed, three, six in section6_pairs:
-        s = six.summary()
-        assert s["max_abs_q_deviation_percent"] == pytest.approx(three.max_abs_q_deviation_percent, rel=0.10), seed
+    for seed, printed, once, six in section6_pairs:
+        q6 = six.summary()["max_abs_q_deviation_percent"]
+        assert q6 == pytest.approx(once.max_abs_q_deviation_percent, rel=0.10), seed
+        assert printed.max_abs_q_deviation_percent > 1.5 * max(q6, once.max_abs_q_deviation_percent), seed
+        # the elevator follows eq (35)'s d_alpha, d_q alone (the matrices' Mach moves with V0 a little)
+        assert printed.max_abs_elevator_deg == pytest.approx(once.max_abs_elevator_deg, rel=0.01), seed
 
 
 def test_seeds_give_the_same_runs_whatever_the_batch_and_thread_count(nal, step1):

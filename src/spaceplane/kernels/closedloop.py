@@ -26,12 +26,16 @@ Control laws (evaluated at every Runge-Kutta stage, an analogue controller):
   :mod:`spaceplane.simulation.ascent`), Q = rho V^2 / 2 of the inertial speed as in §6; or a held
   angle of attack (``cl[C_QLOOP] = 0``);
 * elevator ``delta_e,c = delta_trim(alpha_c, q_ref, M) + K1 (alpha - alpha_c) + K2 (q - q_ref)``
-  (eq 22), where q_ref is the pitch rate of the trimmed climb at alpha_c (the point mass's inertial
-  flight-path turn rate, eq 39 without the horizon's V/R) and the trim deflection zeroes C_m at
-  (alpha_c, q_ref): §6's "trimmed at alpha_c", the feedback acting on the perturbations d_alpha,
-  d_q of eq (36) only. (Feeding back the whole q instead opposes the climb's own pitch rate, about
+  (eq 22), where q_ref is the pitch rate of the trimmed climb at alpha_c (theta = gamma + alpha):
+  the point mass's inertial flight-path turn rate (eq 39 without the horizon's V/R) plus alpha_c's
+  own rate along it (eq A3-1 differentiated with the point mass's Mach and Q rates at alpha_c,
+  eqs 38, 40, 3), and the trim deflection zeroes C_m at (alpha_c, q_ref): §6's "trimmed at
+  alpha_c", the feedback acting on the perturbations d_alpha, d_q of eq (36) only, and a run starts
+  pitching at q_ref. (Feeding back the whole q instead opposes the climb's own pitch rate, about
   0.12 deg/s at Mach 1.4: a standing 0.14 deg elevator offset and 0.05 deg alpha error that the §6
-  simulation does not have.) With a held alpha, q_ref = 0;
+  simulation does not have; without alpha_c's rate, alpha lags the reference ascent's alpha(M)
+  where it moves fast, 0.16 deg in the thrust ramp's first 3 s: an undisturbed Q error of 0.061 %
+  instead of 0.020 %, §6's own being 0.012 %.) With a held alpha, q_ref = 0;
 * aileron ``K3 p + K4 Phi`` and rudder ``K5 beta + K6 r`` (eqs 26, 27);
 * gains linear in the flight Mach number between the design points, held outside.
 
@@ -77,7 +81,7 @@ SUM_NAMES = ("final_time_s", "final_mach", "completed", "max_abs_elevator_deg", 
              "max_abs_rudder_deg", "max_abs_beta_deg", "max_abs_phi_deg", "max_abs_q_deviation_percent",
              "saturated_elevator", "saturated_aileron", "saturated_rudder", "n_steps")
 N_SUM = len(SUM_NAMES)
-N_AUX = 16
+N_AUX = 17
 DEG = math.pi / 180.0
 #: A run is lost (and stops) when |alpha - alpha_c| [rad], |q| [rad/s], |beta| [rad] or |Phi| [rad]
 #: reaches these, or the altitude falls below LOST_H_M [m].
@@ -93,6 +97,23 @@ def _lerp(grid, table, x):
     """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends."""
     lo, hi, f = rb._mach_cell(grid, x)
     return table[lo] + f * (table[hi] - table[lo])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lerp_slope(grid, table, x):
+    """Slope d table / dx of :func:`_lerp` at ``x``: zero where it is held beyond the ends, the end
+    cell's slope on an end node (within 1e-9 of a cell: a flight starting on the first node climbs
+    into the first cell)."""
+    n = grid.shape[0]
+    if n < 2:
+        return 0.0
+    tol = 1e-9 * (grid[n - 1] - grid[0]) / (n - 1)
+    if x < grid[0] - tol or x > grid[n - 1] + tol:
+        return 0.0
+    lo, hi, _ = rb._mach_cell(grid, x)
+    if hi == lo:
+        lo, hi = (0, 1) if lo == 0 else (n - 2, n - 1)
+    return (table[hi] - table[lo]) / (grid[hi] - grid[lo])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -182,7 +203,22 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
         sg = -(2.0 * (e1 * e3 - e0 * e2) * u + 2.0 * (e2 * e3 + e0 * e1) * v
                + (e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3) * w) / (nq2 * V)
         cg = math.sqrt(max(1.0 - sg * sg, 0.0))
-        q_ref = ((T * math.sin(alpha_c) + Q * par[rb.P_S] * cl_c) / (x[rb.I_M] * V) - g * cg / V) * math.cos(phi)
+        m = x[rb.I_M]
+        q_ref = ((T * math.sin(alpha_c) + Q * par[rb.P_S] * cl_c) / (m * V) - g * cg / V) * math.cos(phi)
+        # and alpha_c's own rate along that climb (theta = gamma + alpha): eq (A3-1) differentiated,
+        # with the speed and Q rates of the point mass at alpha_c (eqs 38, 40, 3)
+        cd_c = 0.0
+        for j in range(nc - 1, -1, -1):
+            cd_c = cd_c * ad + polar[plo, j] + fp * (polar[phh, j] - polar[plo, j])
+        v_dot = (T * math.cos(alpha_c) - Q * par[rb.P_S] * cd_c) / m - g * sg
+        h_dot = V * sg
+        rho_up, a_up = rb.atmosphere(atm, par, h + 0.5)
+        rho_dn, a_dn = rb.atmosphere(atm, par, h - 0.5)
+        mach_dot = v_dot / asnd - V / (asnd * asnd) * (a_up - a_dn) * h_dot
+        q_dot = rho * V * v_dot + 0.5 * V * V * (rho_up - rho_dn) * h_dot
+        kq = Kq * DEG / 1000.0
+        q_ref += ((_lerp_slope(q_mach, q_gain, mach) * DEG / 1000.0 * (Q - cl[C_Q0])
+                   + _lerp_slope(ff_mach, ff_alpha, mach)) * mach_dot + kq * q_dot)
     # trim deflection at (alpha_c, q_ref), with the Mach rows the rigid body uses
     la, ha, fa = rb._mach_cell(aero_mach, mach)
     cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])
@@ -249,6 +285,7 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
     aux[13] = 1.0 if s_r else 0.0
     aux[14] = -math.asin(min(max(c20, -1.0), 1.0))
     aux[15] = V
+    aux[16] = q_ref
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -325,8 +362,13 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
         ctrl = np.zeros(rb.N_CTRL_WIND)
         Q0 = cl[C_Q0]
         mode = cl[C_GUST]
-        # actuators start at their commands without the extra ones
+        # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
+        # the actuators at their commands without the extra ones
         no_ext = np.zeros(3)
+        if cl[C_QLOOP] > 0.5:
+            _stage(0.0, x, 0.0, 0.0, 0.0, 0.0, no_ext, cl, par, aero_mach, aero, polar_mach, polar, atm, sched_mach,
+                   K, q_mach, q_gain, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, ctrl, kk[0], aux)
+            x[rb.I_Q] = aux[16]
         _stage(0.0, x, 0.0, 0.0, 0.0, 0.0, no_ext, cl, par, aero_mach, aero, polar_mach, polar, atm, sched_mach,
                K, q_mach, q_gain, ff_mach, ff_alpha, env_h0, env_dh, env, mach_m0, mach_dm, mtab, ctrl, kk[0], aux)
         for j in range(3):
