@@ -31,9 +31,15 @@ from typing import Mapping
 
 import numpy as np
 
+from spaceplane.conditions import resolve_conditions
+from spaceplane.control.schedule import design_schedule
+from spaceplane.dynamics.sixdof import sixdof_model, state_from_paper
+from spaceplane.environment.gust_filters import gust_filter_parameters, gust_noise
 from spaceplane.errors import SpaceplaneError
+from spaceplane.formatting import history_csv
 from spaceplane.kernels import closedloop as ck
 from spaceplane.kernels import rigidbody as rb
+from spaceplane.simulation.ascent import build_plant, gust_arrays, prepare
 
 DEG = math.pi / 180.0
 GAINS = ("step1", "step2")
@@ -131,14 +137,10 @@ class SixDofResult:
 
     def history_csv(self) -> str:
         """The time histories as CSV text, header ``name [unit]``."""
-        from spaceplane.formatting import history_csv
-
         return history_csv(self.history, HISTORY_UNITS)
 
 
 def _schedule(vehicle, gains, schedule):
-    from spaceplane.control.schedule import design_schedule
-
     if schedule is not None:
         return schedule
     if gains not in GAINS:
@@ -182,10 +184,6 @@ def prepare_sixdof(vehicle, *, gains: str = "step1", turbulence: str = "dryden",
         Reused instead of a new design.
     feedforward : {"reference", "initial"}
     """
-    from spaceplane.conditions import resolve_conditions
-    from spaceplane.dynamics.sixdof import sixdof_model
-    from spaceplane.simulation.ascent import build_plant, prepare
-
     if turbulence not in TURBULENCE:
         raise SpaceplaneError(f"unknown turbulence model {turbulence!r}; use one of {', '.join(TURBULENCE)}")
     if earth not in EARTH:
@@ -225,8 +223,6 @@ def prepare_sixdof(vehicle, *, gains: str = "step1", turbulence: str = "dryden",
     cl[ck.C_GUST] = {"none": ck.GUST_NONE, "paper": ck.GUST_PAPER}.get(turbulence, ck.GUST_FILTERS)
     gusts = None
     if cl[ck.C_GUST] == ck.GUST_FILTERS:
-        from spaceplane.environment.gust_filters import gust_filter_parameters
-
         gusts = gust_filter_parameters(severity, turbulence, axes="uvwp" if lateral else "uw",
                                        span_m=vehicle.geometry.span_m)
     cl[ck.C_LAT] = 1.0 if lateral else 0.0
@@ -240,14 +236,13 @@ def prepare_sixdof(vehicle, *, gains: str = "step1", turbulence: str = "dryden",
 
 
 def initial_state(setup: SixDofSetup) -> np.ndarray:
-    """The §6 initial condition as a 6-DOF state: V_I at alpha_I, pitched gamma_I + alpha_I, wings level.
+    """The §6 initial condition as a 6-DOF state: V_I at alpha_I, pitched gamma_I + alpha_I, wings level
+    (with the Q controller the kernel starts the pitch rate at the trimmed climb's q_ref).
 
     Parameters
     ----------
     setup : SixDofSetup
     """
-    from spaceplane.dynamics.sixdof import state_from_paper
-
     init = setup.base.initial
     a, g = init.alpha_deg * DEG, init.gamma_deg * DEG
     z = np.array([a, 0.0, init.V_mps * math.cos(a), 0.0, 0.0, 0.0, g + a, 0.0, init.h_m])
@@ -283,9 +278,6 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 4, m
     n_rec : ndarray (R,)
     demand : ndarray (R, n_bins, 6)
     """
-    from spaceplane.environment.gust_filters import gust_filter_parameters, gust_noise
-    from spaceplane.simulation.ascent import gust_arrays
-
     base, m = setup.base, setup.model
     off = gust_filter_parameters(axes="")
     g_table, g_coef = (setup.gusts or off).table, (setup.gusts or off).coef
@@ -419,8 +411,6 @@ def fly_reference_point(model, vehicle, gains, commands, dt: float, *, actuators
     cl[ck.C_CELL] = 1.0
     commands = np.ascontiguousarray(commands, dtype=float)
     n = commands.shape[0]
-    from spaceplane.environment.gust_filters import gust_filter_parameters
-
     off = gust_filter_parameters(axes="")
     one = np.ones(2)
     summary, hist, n_rec, _ = ck.simulate_batch(
