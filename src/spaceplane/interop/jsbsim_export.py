@@ -49,8 +49,10 @@ from pathlib import Path
 
 import numpy as np
 
+from spaceplane.control.schedule import design_schedule
 from spaceplane.dynamics.eom import condition_from_table, vehicle_parameters
 from spaceplane.errors import SpaceplaneError
+from spaceplane.io.atomic import atomic_directory
 
 # Exact unit factors (SI -> JSBSim's English units).
 FT = 0.3048                      # m per ft
@@ -288,8 +290,6 @@ def build_export(vehicle, mach=None, *, gains: str = "step1", config: str = "cle
     ref_params = vehicle_parameters(vehicle, [reference], config)
     gain_cols = None
     if gains != "none":
-        from spaceplane.control.schedule import design_schedule
-
         design_machs = machs if len(machs) > 1 else np.array([mach])
         sched = design_schedule(vehicle, design_machs, step=int(gains[-1]), config=config)
         K = np.concatenate([sched.K_longitudinal, sched.K_lateral], axis=1)
@@ -679,8 +679,6 @@ def write_export(ex: JSBSimExport, out_dir) -> list[Path]:
     list of Path
         The files written, relative to ``out_dir``.
     """
-    from spaceplane.io.atomic import atomic_directory
-
     files = {
         Path("aircraft") / ex.aircraft_id / f"{ex.aircraft_id}.xml": ex.aircraft_xml(),
         Path("aircraft") / ex.aircraft_id / f"{ex.initialize_name}.xml": initialize_xml(ex),
