@@ -96,3 +96,21 @@ def test_simulate_point_mass_option_reaches_the_simulation(nal, capsys):
     assert q["perturbed"] > 1.5 * q["reference"]
     code, _, err = run(["simulate", "--point-mass", "alpha"], capsys)
     assert code == 2 and "--point-mass" in err
+
+
+def test_simulate_dof6_longitudinal_against_section_6_on_the_command_line(capsys):
+    """The acceptance comparison from the CLI, run 0 of seed 0: `--dof 6 --turbulence paper --no-lateral
+    --earth curved` against `--point-mass reference` (§6 counting each gust once): final time within
+    0.5 s, elevator and Q deviation within 10 % (measured -4.1 %, +6.3 %; §6 as printed 0.305 %)."""
+    code, out, err = run(["simulate", "--dof", "6", "--turbulence", "paper", "--no-lateral", "--earth", "curved",
+                          "--json"], capsys)
+    assert code == 0, err
+    six = json.loads(out)
+    assert six["options"]["lateral"] is False and six["options"]["earth"] == "curved"
+    assert six["max_abs_beta_deg"] == 0.0 and six["max_abs_aileron_deg"] == 0.0
+    code, out, err = run(["simulate", "--point-mass", "reference", "--json"], capsys)
+    assert code == 0, err
+    three = json.loads(out)
+    assert abs(six["final_time_s"] - three["final_time_s"]) < 0.5
+    assert six["max_abs_elevator_deg"] == pytest.approx(three["max_abs_elevator_deg"], rel=0.10)
+    assert six["max_abs_q_deviation_percent"] == pytest.approx(three["max_abs_q_deviation_percent"], rel=0.10)

@@ -51,13 +51,16 @@ def _severity(value):
                    "limits and all-axis turbulence (issue 15).")
 @click.option("--gains", type=click.Choice(["step1", "step2"]), default="step1", show_default=True,
               help="--dof 6: the step-1 (pole placement) or step-2 (minimum-norm) gains K1-K6.")
-@click.option("--earth", type=click.Choice(["flat", "spherical"]), default="spherical", show_default=True,
-              help="--dof 6: constant g and no curvature, or mu/r^2 and eq (39)'s V/R.")
+@click.option("--earth", type=click.Choice(["flat", "spherical", "curved"]), default="spherical", show_default=True,
+              help="--dof 6: constant g and no curvature, mu/r^2 and eq (39)'s V/R, or §6's curvature with constant g.")
+@click.option("--lateral/--no-lateral", default=True, show_default=True,
+              help="--dof 6: fly the lateral states and gusts, or hold v, p, r, Phi and the aileron and rudder at "
+                   "zero (with --turbulence paper --earth curved: the §6 comparison of docs/sixdof.md).")
 @reference_option
 @json_option
 @out_option("the figures (PNG) and the time histories (CSV)")
-def command(vehicle, seed, run_index, turbulence, severity, feedforward, point_mass, dt, dof, gains, earth, reference, as_json,
-            out_dir):
+def command(vehicle, seed, run_index, turbulence, severity, feedforward, point_mass, dt, dof, gains, earth, lateral,
+            reference, as_json, out_dir):
     """Simulate the stability-augmented ascent with the dynamic-pressure controller.
 
     Prints final time [s] and Mach number, the largest elevator perturbation [deg], dynamic-pressure
@@ -68,7 +71,7 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, point_m
     v = load_vehicle(vehicle)
     if dof == "6":
         _sixdof(v, int(run_seed(seed, run_index)[0]), turbulence, _severity(severity), feedforward, dt, gains, earth,
-                as_json, out_dir)
+                lateral, as_json, out_dir)
         return
     conditions = conditions_for(v, reference)
     setup = prepare(v, turbulence=turbulence, severity=_severity(severity), dt=dt, feedforward=feedforward,
@@ -96,10 +99,10 @@ def command(vehicle, seed, run_index, turbulence, severity, feedforward, point_m
         click.echo(f"  wrote {out_dir}/simulation_history.csv and Fig. 14 (a)-(g)")
 
 
-def _sixdof(v, seed, turbulence, severity, feedforward, dt, gains, earth, as_json, out_dir):
+def _sixdof(v, seed, turbulence, severity, feedforward, dt, gains, earth, lateral, as_json, out_dir):
     """``simulate --dof 6``: compute, then write and print."""
     setup = prepare_sixdof(v, gains=gains, turbulence=turbulence, severity=severity, earth=earth, dt=dt,
-                           feedforward=feedforward)
+                           feedforward=feedforward, lateral=lateral)
     result = simulate_sixdof(v, seed=seed, setup=setup)
     if out_dir:
         # here, not at the top: matplotlib costs ~0.4 s of import (-X importtime); only --out draws
@@ -115,7 +118,8 @@ def _sixdof(v, seed, turbulence, severity, feedforward, dt, gains, earth, as_jso
         echo_envelope(v, {**s, "run_seed": seed}, options={"severity": severity, **dict(result.options)})
         return
     sat = s["saturated_fraction"]
-    click.echo(f"{v.name}: 6-DOF, gains {gains}, turbulence {turbulence} ({severity}), earth {earth}, seed {seed}")
+    click.echo(f"{v.name}: 6-DOF, gains {gains}, turbulence {turbulence} ({severity}), earth {earth}, seed {seed}"
+               + ("" if lateral else ", lateral states held"))
     click.echo(f"  Mach {s['final_mach']:.3g} at t = {s['final_time_s']:.2f} s; stable: {'yes' if s['stable'] else 'NO'}")
     click.echo(f"  max |elevator - trim| {s['max_abs_elevator_deg']:.3f} deg, |aileron| {s['max_abs_aileron_deg']:.3f} "
                f"deg, |rudder| {s['max_abs_rudder_deg']:.3f} deg")
