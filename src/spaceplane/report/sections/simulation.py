@@ -34,6 +34,9 @@ def build(ctx):
     setup = prepare(vehicle, turbulence="paper", severity="light", ascent=ref, reference=ctx.conditions)
     ctx.cache["simulation_setup"] = setup
     sim = simulate_ascent(vehicle, seed=ctx.seed, run=0, setup=setup)  # run 0 of the report's seed
+    once = simulate_ascent(vehicle, seed=ctx.seed, run=0, setup=prepare(
+        vehicle, turbulence="paper", severity="light", ascent=ref, reference=ctx.conditions, plant=setup.plant,
+        point_mass="reference"))
     ctx.write_text("data/simulation_history.csv", sim.history_csv())
     claims = {k: v for k, (v, _) in PAPER_LINES.items()} if ctx.has_paper else {}
     figs = plot_figure_14(sim, ref, elevator_limit_deg=claims.get("max_abs_elevator_deg"),
@@ -79,7 +82,15 @@ def build(ctx):
                  'attack through Q − Q0 = (α<sub>ref</sub> − α<sub>I</sub>)/K, 2.6 % of Q0 with the K(M) of §6, '
                  'not the paper\'s "about 1 %". The simulation adds the reference angle of attack at the current '
                  'Mach number instead (<code>--feedforward reference</code>), so that without turbulence it flies '
-                 'the reference trajectory; <code>--feedforward initial</code> gives eq (33) as printed.</p></div>')
+                 'the reference trajectory; <code>--feedforward initial</code> gives eq (33) as printed.</p>'
+                 f'<p><b>The gusts counted twice.</b> Eqs (38)-(39) as printed fly the point mass with the airloads '
+                 'at α* = α + Δα<sub>turb</sub> (eq 42), and eqs (43)-(44) add Δθ − Δα and Δu of eq (35), which '
+                 'carry the same gust lift and drag: each gust turns and slows the flight path twice. Flying the '
+                 'point mass at α<sub>c</sub> and the reference state instead (<code>--point-mass reference</code>, '
+                 f'each gust once, as the 6-DOF model does) run 0 has max |Q−Q0| = {once.max_abs_q_deviation_percent:.3f} % '
+                 f'against {sim.max_abs_q_deviation_percent:.3f} % as printed, with the same elevator deflection '
+                 f'({once.max_abs_elevator_deg:.2f}°, from eq 35 alone); docs/sixdof.md compares both with the '
+                 '6-DOF ascent.</p></div>')
     comparisons = []
     if ctx.scoring.shown:
         comp = ctx.scoring.apply(compare_section_6(light, runs))
