@@ -29,7 +29,8 @@ N_STATE = 9
 #: (first Mach, spacing), the uniform altitude table (first altitude, spacing; rows log rho, a,
 #: sigma_w, thrust and Isp altitude factors), the uniform Mach table (first Mach, spacing; rows
 #: the thrust and Isp Mach factors) and the point mass's angle of attack (0: eqs 38-39 as printed,
-#: alpha and alpha*; 1: alpha_c, the perturbations entering through eqs 43-44 only).
+#: alpha and alpha*; 1: alpha_c at the reference state, the perturbations entering through eqs
+#: 43-44 only).
 SimulationModel = namedtuple("SimulationModel", "Q0 S g R ramp_s polar_mach polar_cd polar_cl design_mach q_mach "
                                                 "ff_m0 ff_dm ff_alpha atm_h0 atm_dh atm mach_m0 mach_dm mach_table "
                                                 "pm_at_alpha_c")
@@ -155,7 +156,9 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     # first Mach point; eqs (38), (39), (40), (4). As printed, the thrust acts at alpha and the
     # airloads at alpha*: the perturbation lift and drag of d_alpha and d_alpha_turb then act on
     # nu and V twice, once here and once through eq (35)'s d_theta - d_alpha and d_u (eqs 43-44).
-    # With pm_at_alpha_c the point mass flies the reference at alpha_c and they act once.
+    # With pm_at_alpha_c the point mass flies the reference at alpha_c and the reference state (V0,
+    # nu0, rho V0^2 / 2; the altitude is the flown one, which eq 35 lacks) and they act once; V
+    # comes from u and alpha exactly, (V0 cos alpha_c + d_u) / cos alpha (eq 44 lacks V0 tan(alpha_c) d_alpha).
     if mod.pm_at_alpha_c > 0.5:
         CD, CL = polar(PolarTable(mod.polar_mach, mod.polar_cd, mod.polar_cl), mach, alpha_c / DEG)
         Vd, nud, md, _, _ = point_mass_rates(T, alpha_c, CD * runs.drag_scale[r], CL, isp_h * isp_m, V0, nu0, m,
