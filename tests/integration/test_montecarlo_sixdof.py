@@ -1,12 +1,14 @@
 """``spaceplane montecarlo --dof 6``: campaigns of the 6-DOF closed-loop ascent (issue 15 item 5).
 
-Small campaigns (the 6-DOF kernel is compiled once, then cached): the runs reproduce ``simulate
---dof 6`` run by run, do not depend on the batch size or on Dask workers, resume to the same
-results, and a folder of other options is refused.
+Small campaigns (the 6-DOF kernel is compiled once, then cached: the Dask workers load it from
+numba's cache): the runs reproduce ``simulate --dof 6`` run by run, do not depend on the batch size
+or on Dask workers (library and CLI, ``--scheduler``), resume to the same results, and a folder of
+other options is refused.
 """
 
 import dataclasses
 import json
+import logging
 import signal
 import subprocess
 import sys
@@ -145,3 +147,51 @@ def test_sigkill_then_resume_gives_the_uninterrupted_results(tmp_path, setup):
     whole = run_campaign(SIX, runs=runs, setup=setup)
     got = {k: table.column(k).to_numpy(zero_copy_only=False) for k in table.column_names}
     _same(got, whole.table)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A running scheduler with 2 worker processes of 1 thread each, on loopback (as the §6 CLI tests)."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None, silence_logs=logging.ERROR) as c:
+        yield c
+
+
+def test_cli_dof6_on_a_dask_scheduler_gives_the_in_process_parquet(cluster, tmp_path, capsys, reference):
+    opts = ["montecarlo", "--dof", "6", "--runs", str(RUNS), "--seed", "7", "--turbulence", "dryden", "--severity",
+            "moderate"]
+    local, remote = tmp_path / "local", tmp_path / "dask"
+    assert main([*opts, "--out", str(local)]) == 0  # in-process
+    capsys.readouterr()
+    res = subprocess.run([sys.executable, "-m", "spaceplane", *opts, "--scheduler", cluster.scheduler_address,
+                          "--batch-size", "2", "--out", str(remote), "--json"], capture_output=True, text=True,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["options"]["dof"] == 6
+    a, b = read_summary(local), read_summary(remote)
+    assert a.column_names == b.column_names == list(SIXDOF_SUMMARY_UNITS)
+    assert len(list((remote / "summary").glob("part-*.parquet"))) == RUNS // 2  # flown in batches of 2
+    for name in a.column_names:  # bit for bit: same values, same types
+        assert a.column(name).equals(b.column(name)), name
+    got = {k: b.column(k).to_numpy(zero_copy_only=False) for k in b.column_names}
+    _same(got, reference.table)  # and the library's in-process campaign
+    for out in (local, remote):
+        prov = json.loads(read_summary(out).schema.metadata[b"spaceplane"])
+        manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+        for p in (prov, manifest):
+            assert (p["dof"], p["gains"], p["earth"], p["turbulence"], p["severity"], p["campaign_seed"]) == \
+                (6, "step1", "spherical", "dryden", "moderate", 7)
+
+
+def test_dof6_unreachable_scheduler_is_one_line_and_writes_nothing(capsys, monkeypatch, tmp_path):
+    monkeypatch.setattr("spaceplane.simulation.dask_cluster.SCHEDULER_TIMEOUT", "1s")
+    out = tmp_path / "mc6"
+    args = ["montecarlo", "--dof", "6", "--runs", "2", "--scheduler", "tcp://127.0.0.1:9", "--out", str(out)]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: cannot reach the Dask scheduler at tcp://127.0.0.1:9") and "\n" not in err, err
+    assert not out.exists()  # no folder with a manifest and no run: the same command can be given again
+    assert main(args[:-2] + ["--scheduler", "127.0.0.1"]) == 2  # no scheme, no port: refused before connecting
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and "expected tcp://HOST:PORT" in err and "\n" not in err, err

@@ -31,6 +31,7 @@ user needs are re-exported here.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import math
@@ -313,13 +314,29 @@ def run_campaign(campaign: Campaign | None = None, *, runs: int | None = None, s
     prov = provenance(campaign, seed, runs, spec, histories)
     if setup is not None:
         _check_setup(setup, spec)
+    existed = out is not None and Path(out).exists()
+    fresh = out is not None and not (Path(out) / "manifest.json").exists()
     dataset = Dataset(out, prov, resume=resume) if out is not None else None
     try:
         return _fly(campaign, runs, seed, spec, dataset, out, batch, histories, workers, scheduler, client, setup,
                     progress, prov)
+    except SpaceplaneError:
+        if dataset is not None and fresh and not dataset.parts():  # e.g. no scheduler: nothing flown
+            dataset.close()
+            _discard(dataset.out, existed)
+        raise
     finally:
         if dataset is not None:
             dataset.close()
+
+
+def _discard(out: Path, existed: bool) -> None:
+    """Remove what a new campaign folder holds before its first run (the manifest, empty subfolders),
+    and the folder itself if this campaign created it: the same command can then be given again."""
+    (out / "manifest.json").unlink(missing_ok=True)
+    for folder in (out / "summary", out / "histories") + (() if existed else (out,)):
+        with contextlib.suppress(OSError):  # not there, or not empty: kept
+            folder.rmdir()
 
 
 def available_memory() -> int | None:
