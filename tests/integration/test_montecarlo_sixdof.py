@@ -20,6 +20,7 @@ pytest.importorskip("pyarrow")
 
 from spaceplane.cli import main  # noqa: E402
 from spaceplane.errors import CampaignFileError, SpaceplaneError  # noqa: E402
+from spaceplane.kernels.closedloop import LOST_CAUSES  # noqa: E402
 from spaceplane.simulation.campaign import Campaign, campaign_from_text  # noqa: E402
 from spaceplane.simulation.montecarlo import (  # noqa: E402
     SIXDOF_SUMMARY_UNITS, read_histories, read_summary, run_campaign)
@@ -62,10 +63,13 @@ def test_runs_are_simulate_dof6_runs(nal, setup, reference):
         for surface, f in alone["saturated_fraction"].items():
             assert t[f"saturated_{surface}"][i] == f
         assert t["stable"][i] == alone["stable"] == t["completed"][i]
+        assert LOST_CAUSES[t["lost_cause"][i]] == alone["lost_by"]
+    assert t["lost_cause"].dtype == np.int8 and np.array_equal(t["lost_cause"] == 0, t["completed"])
     assert np.all((t["saturated_rudder"] >= 0) & (t["saturated_rudder"] <= 1))
     assert len(np.unique(t["max_abs_rudder_deg"])) == RUNS  # every run its own gusts
     s = reference.summary()
     assert s["dof"] == 6 and set(s["saturated_fraction"]) == {"elevator", "aileron", "rudder"}
+    assert s["lost"]["runs"] == np.sum(~t["completed"]) == sum(s["lost"]["by"].values())
     assert s["max_abs_rudder_deg"]["max"] == pytest.approx(np.max(t["max_abs_rudder_deg"]), rel=0, abs=0)
 
 
@@ -111,7 +115,7 @@ def test_cli_dof6_json_resume_and_other_options(capsys, tmp_path):
     s = json.loads(capsys.readouterr().out)
     assert s["options"]["dof"] == 6 and s["options"]["gains"] == "step1" and s["options"]["earth"] == "spherical"
     for k in ("max_abs_elevator_deg", "max_abs_aileron_deg", "max_abs_rudder_deg", "max_abs_beta_deg",
-              "max_abs_phi_deg", "max_abs_q_deviation_percent", "saturated_fraction"):
+              "max_abs_phi_deg", "max_abs_q_deviation_percent", "saturated_fraction", "lost"):
         assert k in s, k
     assert main(args + ["--resume"]) == 0  # nothing left to fly: the same statistics
     again = json.loads(capsys.readouterr().out)

@@ -4,7 +4,8 @@ summaries: each condition of the verdict switched on alone, for limits that are 
 import numpy as np
 import pytest
 
-from spaceplane.simulation.yaw_axis import high_mach, yaw_verdict
+from spaceplane.kernels.closedloop import LOST_CAUSES
+from spaceplane.simulation.yaw_axis import high_mach, loss_statistics, yaw_verdict
 
 MACH = 1.0 + 0.25 * (np.arange(44) + 0.5)  # the kernel's demand bins (DEMAND_BINS)
 RUNS = 4
@@ -17,8 +18,13 @@ def _case(rudder_peak_deg=2.0, aileron_peak_deg=1.0, top_mach=12.0, lost=0.0, lo
     for surface, peak in (("elevator", 0.5), ("aileron", aileron_peak_deg), ("rudder", rudder_peak_deg)):
         mx = np.where(reached, peak, np.nan)
         env[surface] = (0.5 * mx, 0.9 * mx, mx)
+    # the runs' causes: the first lost_phi of them on Phi, the rest of the lost ones on alpha, lost at Mach 3
+    n_lost, n_phi = round(lost * RUNS), round(lost_phi * RUNS)
+    cause = np.array([LOST_CAUSES.index("phi")] * n_phi + [LOST_CAUSES.index("alpha")] * (n_lost - n_phi)
+                     + [0] * (RUNS - n_lost))
     return {"envelope": env, "saturated_bins": np.zeros((RUNS, MACH.size, 3), bool), "limits_deg": LIMITS,
-            "p_unstable": lost, "p_lost_phi": lost_phi, "p_lost_beta": 0.0, "mach_range": (1.5, 10.0)}
+            "p_unstable": lost, "lost": loss_statistics(np.where(cause > 0, 3.0, 12.0), cause),
+            "mach_range": (1.5, 10.0)}
 
 
 def _stats(**changes):
@@ -71,7 +77,9 @@ def test_aileron_saturation_is_reported_but_is_not_the_yaw_axis():
 def test_a_lost_run_anywhere_is_not_sufficient():
     v = yaw_verdict(_stats(lost=0.25, lost_phi=0.25), 5.75)
     assert not v["sufficient"] and v["p_lost"] == 0.25
-    assert "on |Φ|" in v["reasons"][0]
+    assert "(25.0 % on |Φ|), from Mach 3 (median 3," in v["reasons"][0]
+    v = yaw_verdict(_stats(lost=0.75, lost_phi=0.25), 5.75)  # the causes apart, each as a share of the runs
+    assert "(50.0 % on |α − α_c|, 25.0 % on |Φ|)" in v["reasons"][0]  # in the order of LOST_CAUSES
 
 
 def test_no_run_reaching_high_mach_is_not_sufficient():

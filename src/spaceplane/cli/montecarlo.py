@@ -123,6 +123,12 @@ def command(runs, seed, campaign_file, vehicle, dof, gains, turbulence, severity
         sat = s["saturated_fraction"]
         click.echo("  time at a limit (mean over the runs; runs that reach it): " + ", ".join(
             f"{k} {100 * f['mean']:.2f} % ({100 * f['runs_saturated']:.0f} %)" for k, f in sat.items()))
+        lost = s["lost"]
+        if lost["runs"]:
+            m = lost["mach"]
+            click.echo(f"  lost: {lost['runs']} of {lost['of']} runs (" + ", ".join(f"{k} {n}" for k, n in lost["by"].items() if n)
+                       + f") at Mach min {m['min']:.3g}, p5 {m['p5']:.3g}, median {m['median']:.3g}, "
+                         f"p95 {m['p95']:.3g}")
     rate = s["runs_per_second"]
     click.echo(f"  {result.runs_simulated} runs flown now" + (f", {rate:.1f} runs/s" if rate else ""))
     if out_dir:

@@ -111,7 +111,9 @@ def _sixdof(v, seed, turbulence, severity, feedforward, dt, gains, earth, as_jso
         return
     sat = s["saturated_fraction"]
     click.echo(f"{v.name}: 6-DOF, gains {gains}, turbulence {turbulence} ({severity}), earth {earth}, seed {seed}")
-    click.echo(f"  Mach {s['final_mach']:.3g} at t = {s['final_time_s']:.2f} s; stable: {'yes' if s['stable'] else 'NO'}")
+    lost = f" (lost on {s['lost_by']} at Mach {s['final_mach']:.3g})" if s["lost_by"] else ""
+    click.echo(f"  Mach {s['final_mach']:.3g} at t = {s['final_time_s']:.2f} s; stable: {'yes' if s['stable'] else 'NO'}"
+               f"{lost}")
     click.echo(f"  max |elevator - trim| {s['max_abs_elevator_deg']:.3f} deg, |aileron| {s['max_abs_aileron_deg']:.3f} "
                f"deg, |rudder| {s['max_abs_rudder_deg']:.3f} deg")
     click.echo(f"  max |beta| {s['max_abs_beta_deg']:.3f} deg, |Phi| {s['max_abs_phi_deg']:.3f} deg, "

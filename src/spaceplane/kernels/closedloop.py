@@ -75,7 +75,7 @@ REC_NAMES = ("time_s", "mach", "h_m", "V_mps", "alpha_deg", "alpha_c_deg", "beta
 N_REC = len(REC_NAMES)
 SUM_NAMES = ("final_time_s", "final_mach", "completed", "max_abs_elevator_deg", "max_abs_aileron_deg",
              "max_abs_rudder_deg", "max_abs_beta_deg", "max_abs_phi_deg", "max_abs_q_deviation_percent",
-             "saturated_elevator", "saturated_aileron", "saturated_rudder", "n_steps")
+             "saturated_elevator", "saturated_aileron", "saturated_rudder", "n_steps", "lost_cause")
 N_SUM = len(SUM_NAMES)
 N_AUX = 16
 DEG = math.pi / 180.0
@@ -86,6 +86,14 @@ LOST_Q_RADPS = 10.0
 LOST_BETA_RAD = 0.5
 LOST_PHI_RAD = 1.4
 LOST_H_M = -1000.0
+#: Why a run stopped short of the final Mach number: the summary's ``lost_cause`` is an index into
+#: this (0: it reached the final Mach number). The thresholds above are checked at each step start in
+#: this order (a non-finite state first) and the first one reached names the cause; "time" is the
+#: time limit ``t_max`` reached below the final Mach number. The summary's ``final_mach`` of a lost run
+#: is the Mach number where it was lost.
+LOST_CAUSES = (None, "alpha", "q", "beta", "phi", "altitude", "non-finite", "time")
+(LOST_NONE, LOST_BY_ALPHA, LOST_BY_Q, LOST_BY_BETA, LOST_BY_PHI, LOST_BY_ALTITUDE, LOST_BY_NONFINITE,
+ LOST_BY_TIME) = range(len(LOST_CAUSES))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -120,6 +128,29 @@ def _actuator(c_raw, d, tau, lim, rate):
         dd = rate if dd > 0.0 else -rate
         sat = True
     return min(max(d, -lim), lim), dd, sat
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lost_cause(d_alpha, q, beta, phi, h, u):
+    """The :data:`LOST_CAUSES` index of the first loss threshold reached (0: none).
+
+    ``d_alpha = alpha - alpha_c``, ``q``, ``beta``, ``Phi`` [rad, rad/s], altitude ``h`` [m] and the
+    body speed ``u`` [m/s] at a step start.
+    """
+    if not (math.isfinite(u) and math.isfinite(d_alpha) and math.isfinite(q) and math.isfinite(beta)
+            and math.isfinite(phi) and math.isfinite(h)):
+        return LOST_BY_NONFINITE
+    if abs(d_alpha) >= LOST_ALPHA_RAD:
+        return LOST_BY_ALPHA
+    if abs(q) >= LOST_Q_RADPS:
+        return LOST_BY_Q
+    if abs(beta) >= LOST_BETA_RAD:
+        return LOST_BY_BETA
+    if abs(phi) >= LOST_PHI_RAD:
+        return LOST_BY_PHI
+    if h <= LOST_H_M:
+        return LOST_BY_ALTITUDE
+    return LOST_NONE
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -445,11 +476,11 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
                     done = True
                     stop = True
                     break
-                if not (abs(aux[2] - aux[3]) < LOST_ALPHA_RAD and abs(x[rb.I_Q]) < LOST_Q_RADPS
-                        and abs(aux[4]) < LOST_BETA_RAD and abs(aux[5]) < LOST_PHI_RAD and x[rb.I_H] > LOST_H_M
-                        and math.isfinite(x[rb.I_U])):
+                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], x[rb.I_H], x[rb.I_U])
+                if cause != LOST_NONE:
                     summary[r, 0] = t
                     summary[r, 1] = mach
+                    summary[r, 13] = cause
                     stop = True
                     break
                 prev_mach = mach
@@ -463,6 +494,7 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
         if not done and not stop:
             summary[r, 0] = t
             summary[r, 1] = aux[0]
+            summary[r, 13] = LOST_BY_TIME
         summary[r, 2] = 1.0 if done else 0.0
         summary[r, 3] = max_de
         summary[r, 4] = max_da

@@ -67,8 +67,10 @@ def plot_sixdof_run(result) -> dict:
     return figs
 
 
-def plot_demand_envelopes(mach, envelopes, limits_deg, surface: str, title: str):
+def plot_demand_envelopes(mach, envelopes, limits_deg, surface: str, title: str, lost_mach=None):
     """Largest |command| along the ascent per case (Monte Carlo quantiles), against the position limit.
+
+    Where runs were lost, a tick per lost run at its Mach number along the bottom, in the case's colour.
 
     Parameters
     ----------
@@ -81,6 +83,8 @@ def plot_demand_envelopes(mach, envelopes, limits_deg, surface: str, title: str)
     surface : str
         Axis label.
     title : str
+    lost_mach : Mapping[str, ndarray], optional
+        Case label -> the Mach numbers where its lost runs were lost.
     """
     with plt.rc_context(RC):
         fig = new_figure(FULL_WIDTH_IN, 3.8)
@@ -89,6 +93,10 @@ def plot_demand_envelopes(mach, envelopes, limits_deg, surface: str, title: str)
             c = f"C{i}"
             ax.plot(mach, p95, color=c, label=f"{label}: 95 %")
             ax.plot(mach, mx, color=c, ls=":", lw=0.9, label=f"{label}: max")
+            lost = np.asarray((lost_mach or {}).get(label, ()), dtype=float)
+            if lost.size:  # one tick per lost run, staggered by case above the axis' bottom
+                ax.plot(lost, np.full(lost.size, 1.4e-3 * 1.6 ** i), "|", color=c, ms=7, mew=0.8,
+                        label=f"{label}: lost ({lost.size})")
         ax.axhline(limits_deg, color="k", ls="--", label="position limit")
         ax.set_xlabel("Mach number")
         ax.set_ylabel(f"|{surface} command| [deg]")

@@ -164,7 +164,8 @@ def simulate_runs(setup, indices, seeds, factors, *, histories=False) -> tuple[d
         summary, hist, n_rec, _ = run_batch_sixdof(setup, rngs, record=histories, **kw)
         for name in SIXDOF_COLUMNS:
             j = ck.SUM_NAMES.index(name)
-            out[name] = summary[:, j].copy() if name != "completed" else summary[:, j] > 0.5
+            out[name] = summary[:, j] > 0.5 if name == "completed" else \
+                summary[:, j].astype(np.int8) if name == "lost_cause" else summary[:, j].copy()
         out["stable"] = out["completed"].copy()
         names = ck.REC_NAMES
     else:

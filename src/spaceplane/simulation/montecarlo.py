@@ -55,6 +55,7 @@ from spaceplane.simulation.results_store import (  # noqa: F401  (re-exported: t
     FORMAT, SIXDOF_SUMMARY_DESCRIPTIONS, SIXDOF_SUMMARY_UNITS, SUMMARY_DESCRIPTIONS, SUMMARY_UNITS, Dataset,
     provenance, read_histories, read_summary, summary_columns)
 from spaceplane.simulation.sixdof_ascent import SixDofSetup
+from spaceplane.simulation.yaw_axis import loss_statistics
 from spaceplane.vehicles.loader import resolve_vehicle_path
 
 #: statistics of the ``--json`` summary
@@ -179,7 +180,9 @@ class CampaignResult:
 
         A 6-DOF campaign adds ``dof`` and the statistics of the issue's keys of ``simulate --dof 6
         --json``, with ``saturated_fraction``: per surface, the statistics over the runs of the
-        fraction of the time at a limit, and ``runs_saturated``, the fraction of runs that reach it.
+        fraction of the time at a limit, and ``runs_saturated``, the fraction of runs that reach it;
+        ``lost``: where (Mach) and why the lost runs were lost
+        (:func:`spaceplane.simulation.yaw_axis.loss_statistics`).
         """
         out = {"runs": int(self.runs), "seed": int(self.seed), "stable_fraction": self.stable_fraction}
         if self.dof == 6:
@@ -188,6 +191,7 @@ class CampaignResult:
                 out[c] = self.statistics(c)
             out["saturated_fraction"] = {k: {**self.statistics(f"saturated_{k}"), "runs_saturated": float(
                 np.mean(np.asarray(self.table[f"saturated_{k}"]) > 0))} for k in SURFACES}
+            out["lost"] = loss_statistics(self.table["final_mach"], self.table["lost_cause"])
         else:
             for c in JSON_COLUMNS:
                 out[c] = self.statistics(c)

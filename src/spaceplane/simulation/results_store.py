@@ -30,6 +30,7 @@ import numpy as np
 from spaceplane import __version__
 from spaceplane.errors import CampaignFileError, SpaceplaneError, one_line
 from spaceplane.io.atomic import pid_alive, write_text_atomic
+from spaceplane.kernels.closedloop import LOST_CAUSES
 from spaceplane.simulation.ascent import HISTORY_UNITS
 from spaceplane.simulation.sixdof_ascent import HISTORY_UNITS as SIXDOF_HISTORY_UNITS
 
@@ -65,7 +66,7 @@ SIXDOF_SUMMARY_UNITS = {  # in the order of the kernel's summary (spaceplane.ker
     "run": "1", "seed": "1", "final_time_s": "s", "final_mach": "1", "completed": "bool",
     "max_abs_elevator_deg": "deg", "max_abs_aileron_deg": "deg", "max_abs_rudder_deg": "deg", "max_abs_beta_deg": "deg",
     "max_abs_phi_deg": "deg", "max_abs_q_deviation_percent": "% of Q0", "saturated_elevator": "1",
-    "saturated_aileron": "1", "saturated_rudder": "1", "stable": "bool",
+    "saturated_aileron": "1", "saturated_rudder": "1", "lost_cause": "1", "stable": "bool",
 }
 SIXDOF_SUMMARY_DESCRIPTIONS = {
     **{k: SUMMARY_DESCRIPTIONS[k] for k in ("run", "seed", "final_time_s", "final_mach",
@@ -80,6 +81,9 @@ SIXDOF_SUMMARY_DESCRIPTIONS = {
     "saturated_aileron": "fraction of the time the aileron is at its position or rate limit",
     "saturated_rudder": "fraction of the time the rudder is at its position or rate limit",
     "completed": "reached the final Mach number with bounded angles and rates",
+    "lost_cause": "why the run stopped short of the final Mach number (then lost at final_mach): "
+                  + ", ".join(f"{k} {name or 'not lost'}" for k, name in enumerate(LOST_CAUSES))
+                  + " (spaceplane.kernels.closedloop.LOST_CAUSES)",
     "stable": "completed (the 6-DOF run's stability verdict, as spaceplane simulate --dof 6)",
 }
 

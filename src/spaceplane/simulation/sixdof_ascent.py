@@ -127,7 +127,15 @@ class SixDofResult:
                   "max_abs_phi_deg", "max_abs_q_deviation_percent"):
             out[k] = float(s[k])
         out["saturated_fraction"] = {k: float(s[f"saturated_{k}"]) for k in ("elevator", "aileron", "rudder")}
+        out["lost_by"] = self.lost_by
         return out
+
+    @property
+    def lost_by(self) -> str | None:
+        """Why the run stopped short of the final Mach number (:data:`spaceplane.kernels.closedloop.LOST_CAUSES`:
+        "alpha", "q", "beta", "phi", "altitude", "non-finite", "time"), None when it reached it; it was lost at
+        ``final_mach``."""
+        return ck.LOST_CAUSES[int(self.summary_values["lost_cause"])]
 
     def history_csv(self) -> str:
         """The time histories as CSV text, header ``name [unit]``."""

@@ -2,8 +2,9 @@
 sufficient at high Mach numbers with the stated actuator limits?
 
 :func:`campaign_statistics` flies a Monte Carlo of each prepared case (gains x turbulence severity)
-with the closed-loop kernel and reduces it to saturation and loss fractions and demand envelopes in
-Mach; :func:`yaw_verdict` answers from those numbers alone, for any vehicle. The report renders them.
+with the closed-loop kernel and reduces it to saturation and loss fractions, where (Mach) and why
+(which threshold, :func:`loss_statistics`) runs are lost, and demand envelopes in Mach;
+:func:`yaw_verdict` answers from those numbers alone, for any vehicle. The report renders them.
 """
 
 from __future__ import annotations
@@ -12,17 +13,54 @@ import warnings
 
 import numpy as np
 
-from spaceplane.kernels.closedloop import LOST_BETA_RAD, LOST_PHI_RAD, SUM_NAMES
+from spaceplane.kernels.closedloop import LOST_CAUSES, SUM_NAMES
 from spaceplane.simulation.sixdof_ascent import DEMAND_BINS, run_batch_sixdof
 
 #: "High Mach numbers" of §7: the upper half of the vehicle's flown Mach range (the NAL Spaceplane,
 #: 1.33 to 12: Mach 6.7 on, where its dutch roll and spiral are unstable, §4.2).
 HIGH_MACH_FRACTION = 0.5
 SURFACES = ("elevator", "aileron", "rudder")
+#: How the report and the verdict name each cause of :data:`~spaceplane.kernels.closedloop.LOST_CAUSES`.
+CAUSE_LABELS = {"alpha": "|α − α_c|", "q": "|q|", "beta": "|β|", "phi": "|Φ|", "altitude": "the altitude",
+                "non-finite": "a non-finite state", "time": "the time limit"}
+
+
+def loss_statistics(final_mach, lost_cause) -> dict:
+    """Where and why the runs of a campaign are lost.
+
+    Parameters
+    ----------
+    final_mach : array (R,)
+        The runs' final Mach number: where a lost run was lost (the kernel's summary).
+    lost_cause : array of int (R,)
+        Index into :data:`~spaceplane.kernels.closedloop.LOST_CAUSES` (0: not lost).
+
+    Returns
+    -------
+    dict
+        ``runs`` lost ``of`` the campaign's and their ``fraction``; ``by``: the count of each cause (every cause of
+        ``LOST_CAUSES``, zeros included); ``mach``: ``min``, ``p5``, ``median``, ``p95`` of the
+        Mach numbers where they were lost (None when no run is lost).
+    """
+    cause = np.asarray(lost_cause).astype(np.int64)
+    mach = np.asarray(final_mach, dtype=float)
+    if cause.shape != mach.shape or np.any((cause < 0) | (cause >= len(LOST_CAUSES))):
+        raise ValueError("lost_cause: one index of LOST_CAUSES per run expected")
+    lost = cause > 0
+    where = mach[lost]
+    stats = {"min": None, "p5": None, "median": None, "p95": None}
+    if where.size:
+        p5, med, p95 = np.percentile(where, [5, 50, 95])
+        stats = {"min": float(np.min(where)), "p5": float(p5), "median": float(med), "p95": float(p95)}
+    return {"runs": int(np.sum(lost)), "of": int(cause.size), "fraction": float(np.mean(lost)) if cause.size else 0.0,
+            "by": {name: int(np.sum(cause == k)) for k, name in enumerate(LOST_CAUSES) if k > 0},
+            "mach": stats}
 
 
 def campaign_statistics(setups, runs: int, seed: int) -> dict:
-    """Monte Carlo of each prepared case: saturation and stability fractions and demand envelopes.
+    """Monte Carlo of each prepared case: saturation, stability and loss fractions, where and why runs
+    are lost (``lost``: :func:`loss_statistics`; ``lost_mach``: the lost runs' final Mach numbers)
+    and demand envelopes.
 
     Parameters
     ----------
@@ -44,8 +82,7 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
         demand = np.where(demand[:, :, :3] > 0, demand[:, :, :3], np.nan)
         sat = {s: summ[:, col[f"saturated_{s}"]] for s in SURFACES}
         completed = summ[:, col["completed"]] > 0.5
-        rolled = ~completed & (summ[:, col["max_abs_phi_deg"]] >= np.degrees(LOST_PHI_RAD) * (1 - 1e-9))
-        slipped = ~completed & (summ[:, col["max_abs_beta_deg"]] >= np.degrees(LOST_BETA_RAD) * (1 - 1e-9))
+        lost = loss_statistics(summ[:, col["final_mach"]], summ[:, col["lost_cause"]])
         with warnings.catch_warnings():  # bins no run reached are NaN
             warnings.simplefilter("ignore", RuntimeWarning)
             env = {s: (np.nanmedian(demand[:, :, j], 0), np.nanpercentile(demand[:, :, j], 95, 0),
@@ -54,8 +91,8 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
             "p_saturated": {s: float(np.mean(f > 0)) for s, f in sat.items()},
             "mean_time_saturated": {s: float(np.mean(f)) for s, f in sat.items()},
             "p_unstable": float(np.mean(~completed)),
-            "p_lost_phi": float(np.mean(rolled)),
-            "p_lost_beta": float(np.mean(slipped)),
+            "lost": lost,
+            "lost_mach": summ[~completed, col["final_mach"]],
             "max_rudder_deg": float(np.max(summ[:, col["max_abs_rudder_deg"]])),
             "max_aileron_deg": float(np.max(summ[:, col["max_abs_aileron_deg"]])),
             "max_beta_deg": float(np.max(summ[:, col["max_abs_beta_deg"]])),
@@ -94,7 +131,7 @@ def yaw_verdict(stats, mach_high: float) -> dict:
     stats : dict
         From :func:`campaign_statistics` (or the same keys: ``mach`` bin centres; per case
         ``envelope[surface]`` = (median, p95, max) per bin, ``saturated_bins`` (runs, bins, 3),
-        ``limits_deg``, ``p_unstable``, ``p_lost_phi``, ``p_lost_beta``).
+        ``limits_deg``, ``p_unstable``, ``lost`` as :func:`loss_statistics`).
     mach_high : float
         Lower edge of "high Mach numbers".
 
@@ -136,10 +173,13 @@ def yaw_verdict(stats, mach_high: float) -> dict:
                               + f" case(s) reaches Mach {mach_high:.3g}")
     if out["p_lost"] > 0.0:
         key = next(k for k, c in stats["cases"].items() if c is worst)
-        out["reasons"].append(f"{100 * out['p_lost']:.1f} % of the runs of the {key[0]}/{key[1]} case are lost "
-                              f"({100 * worst['p_lost_phi']:.1f} % on |Φ|, {100 * worst['p_lost_beta']:.1f} % on |β|, "
-                              f"{100 * max(0.0, worst['p_unstable'] - worst['p_lost_phi'] - worst['p_lost_beta']):.1f} % "
-                              "on α, q or the final Mach number)")
+        lost = worst["lost"]
+        m = lost["mach"]
+        where = (f", from Mach {m['min']:.3g} (median {m['median']:.3g}, 5th to 95th percentile {m['p5']:.3g} to "
+                 f"{m['p95']:.3g})" if lost["runs"] else "")
+        out["reasons"].append(f"{100 * out['p_lost']:.1f} % of the runs of the {key[0]}/{key[1]} case are lost ("
+                              + ", ".join(f"{100 * c / lost['of']:.1f} % on {CAUSE_LABELS[name]}"
+                                          for name, c in lost["by"].items() if c) + f"){where}")
     if r["peak_ratio"] >= 1.0:
         out["reasons"].append(f"the rudder command reaches {100 * r['peak_ratio']:.0f} % of its position limit "
                               f"({r['peak_case'][0]}/{r['peak_case'][1]})")

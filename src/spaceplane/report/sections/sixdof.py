@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 
 from spaceplane.errors import SpaceplaneError
-from spaceplane.kernels.closedloop import LOST_ALPHA_RAD, LOST_BETA_RAD, LOST_PHI_RAD, LOST_Q_RADPS
+from spaceplane.kernels.closedloop import LOST_ALPHA_RAD, LOST_BETA_RAD, LOST_H_M, LOST_PHI_RAD, LOST_Q_RADPS
 from spaceplane.plots.sixdof import plot_demand_envelopes
 from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof
-from spaceplane.simulation.yaw_axis import campaign_statistics, high_mach, yaw_verdict
+from spaceplane.simulation.yaw_axis import CAUSE_LABELS, campaign_statistics, high_mach, yaw_verdict
 
 TITLE = "6-DOF ascent in turbulence (the paper's future work)"
 #: The title for a vehicle without the paper's published data.
@@ -39,14 +39,17 @@ def build(ctx):
     for surface in ("rudder", "aileron"):
         for gains in ("step1", "step2"):
             env = {sev: stats["cases"][(gains, sev)]["envelope"][surface] for sev in SEVERITIES}
+            lost = {sev: stats["cases"][(gains, sev)]["lost_mach"] for sev in SEVERITIES}
             lim = stats["cases"][(gains, SEVERITIES[0])]["limits_deg"][surface][0]
             figs.append((ctx.save_figure(f"sixdof_{surface}_{gains}", plot_demand_envelopes(
                 mach, env, lim, surface, f"{surface.capitalize()} demand along the ascent, {gains} gains, "
-                f"Dryden turbulence, {RUNS} runs per severity")),
+                f"Dryden turbulence, {RUNS} runs per severity", lost_mach=lost)),
                 f"{surface.capitalize()} command against its ±{lim:g}° limit, {gains}: 95th percentile and maximum "
-                "of the largest |command| in each 0.25-Mach bin"))
+                "of the largest |command| in each 0.25-Mach bin; ticks along the bottom: the Mach numbers where "
+                "runs were lost"))
     ctx.write_json("data/sixdof.json", {"runs_per_case": RUNS, "mach": mach.tolist(), "cases": [
-        {"gains": g, "severity": s, **{k: val for k, val in c.items() if k not in ("envelope", "limits_deg", "saturated_bins")},
+        {"gains": g, "severity": s, **{k: val for k, val in c.items()
+                                       if k not in ("envelope", "limits_deg", "saturated_bins", "lost_mach")},
          "limits_deg": {k: list(x) for k, x in c["limits_deg"].items()},
          "envelope_p95_deg": {k: e[1].tolist() for k, e in c["envelope"].items()}}
         for (g, s), c in stats["cases"].items()]})
@@ -67,11 +70,12 @@ def build(ctx):
     for (g, s), c in stats["cases"].items():
         rows.append([g, s, fmt(100 * c["p_saturated"]["elevator"], 3), fmt(100 * c["p_saturated"]["aileron"], 3),
                      fmt(100 * c["p_saturated"]["rudder"], 3), fmt(100 * c["mean_time_saturated"]["rudder"], 3),
-                     fmt(100 * c["p_unstable"], 3), fmt(c["max_rudder_deg"], 3), fmt(c["max_aileron_deg"], 3),
-                     fmt(c["max_beta_deg"], 3), fmt(c["max_phi_deg"], 3)])
+                     fmt(100 * c["p_unstable"], 3), *loss_cells(c["lost"]), fmt(c["max_rudder_deg"], 3),
+                     fmt(c["max_aileron_deg"], 3), fmt(c["max_beta_deg"], 3), fmt(c["max_phi_deg"], 3)])
     html.append(table(["gains", "severity", "P(elevator sat.) [%]", "P(aileron sat.) [%]", "P(rudder sat.) [%]",
-                       "rudder time at limit [%]", "P(lost) [%]", "max |rudder| [deg]", "max |aileron| [deg]",
-                       "max |β| [deg]", "max |Φ| [deg]"], rows, left_columns=2))
+                       "rudder time at limit [%]", "P(lost) [%]", "lost on (runs)", "lost at Mach: min, median "
+                       "[5–95 %]", "max |rudder| [deg]", "max |aileron| [deg]", "max |β| [deg]", "max |Φ| [deg]"],
+                      rows, left_columns=2))
     mh = high_mach(stats)
     vd = yaw_verdict(stats, mh)
     answer = "sufficient" if vd["sufficient"] else "not sufficient"
@@ -90,10 +94,28 @@ def build(ctx):
                 f"At most {100 * vd['p_lost']:.1f} % of the runs of a case are lost anywhere along the ascent "
                 f"(a run is lost when α departs from α_c by {LOST_ALPHA_RAD:g} rad, |q| exceeds "
                 f"{LOST_Q_RADPS:g} rad/s, |β| {LOST_BETA_RAD:g} rad ({np.degrees(LOST_BETA_RAD):.1f}°) or |Φ| {LOST_PHI_RAD:g} rad ({np.degrees(LOST_PHI_RAD):.1f}°), "
-                "or the final Mach number is not reached). The verdict needs, in every case, runs that reach high "
+                f"the altitude falls below {LOST_H_M:g} m, or the time limit comes before the final Mach number; the "
+                "table gives the threshold that stopped each lost run and the Mach numbers where they were lost, "
+                "checked at every step, the first threshold reached named). The verdict needs, in every case, runs that reach high "
                 "Mach, no lost run, and no rudder command at or beyond its position limit nor a rudder at a position "
                 "or rate limit there. A saturated step is one where the command is beyond the position limit or the "
                 "rate is at its limit. MIL-F-8785C's intensities fall with altitude (light: zero above 45 000 ft, "
                 "13.7 km; moderate: above 65 000 ft, 19.8 km), so a case without gusts at the high-Mach altitudes "
                 "does not test the rudder there.</p>")
     return Section(id="sixdof", title=TITLE if ctx.has_paper else TITLE_OTHER, html="\n".join(html))
+
+
+def loss_cells(lost) -> tuple[str, str]:
+    """The table's two loss cells of a case: the threshold that stopped its lost runs (how many
+    each), and the Mach numbers where they were lost (min, median and 5th to 95th percentile).
+
+    Parameters
+    ----------
+    lost : dict
+        :func:`spaceplane.simulation.yaw_axis.loss_statistics` of the case.
+    """
+    if not lost["runs"]:
+        return "–", "–"
+    m = lost["mach"]
+    causes = ", ".join(f"{CAUSE_LABELS[name]} {n}" for name, n in lost["by"].items() if n)
+    return causes, f"{fmt(m['min'], 3)}, {fmt(m['median'], 3)} [{fmt(m['p5'], 3)}–{fmt(m['p95'], 3)}]"
