@@ -53,6 +53,7 @@ from numba import get_num_threads, njit
 
 from spaceplane.environment import _gust_kernel as gk
 from spaceplane.kernels import rigidbody as rb
+from spaceplane.kernels.stepping import GO_ON, REACHED, end_of_step_start, rk4_step
 
 EXTRA_NAMES = ("elevator", "aileron", "rudder", "s")
 N_STATE = rb.N_RIGID + len(EXTRA_NAMES)
@@ -372,8 +373,7 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
         max_f = 0.0
         max_q = 0.0
         sat = np.zeros(3)
-        prev_mach = 0.0
-        prev_t = 0.0
+        prev_mach, prev_t = 0.0, 0.0
         done = False
         stop = False
         ng = 0
@@ -469,28 +469,21 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
                     row[26] = x[rb.I_X]
                     row[27] = x[rb.I_Y]
                     n_rec[r] += 1
-                if mach >= mach_final:
-                    frac = (mach_final - prev_mach) / (mach - prev_mach) if (mach > prev_mach and step > 0) else 1.0
-                    summary[r, 0] = prev_t + frac * (t - prev_t) if step > 0 else t
-                    summary[r, 1] = mach_final
-                    done = True
-                    stop = True
-                    break
                 cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], x[rb.I_H], x[rb.I_U])
-                if cause != LOST_NONE:
-                    summary[r, 0] = t
-                    summary[r, 1] = mach
-                    summary[r, 13] = cause
+                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, cause != LOST_NONE, prev_mach,
+                                                      prev_t)
+                prev_mach, prev_t = mach, t  # for the next step's crossing
+                if end != GO_ON:
+                    summary[r, 0] = t_end
+                    summary[r, 1] = m_end
+                    done = end == REACHED
+                    if not done:
+                        summary[r, 13] = cause
                     stop = True
                     break
-                prev_mach = mach
-                prev_t = t
             if stop:
                 break
-            for i in range(n):
-                x[i] += dt / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
-            t += dt
-            step += 1
+            t, step = rk4_step(x, kk, t, dt, step, n)
         if not done and not stop:
             summary[r, 0] = t
             summary[r, 1] = aux[0]

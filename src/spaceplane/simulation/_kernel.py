@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from spaceplane.kernels.pointmass import PolarTable, cell, point_mass_rates, polar, ramped_thrust
+from spaceplane.kernels.stepping import GO_ON, REACHED, end_of_step_start, rk4_step
 
 N_STATE = 9
 #: What every run shares: Q0 [Pa], S [m^2], g [m/s^2], R [m], the ramp duration [s] of eq (14),
@@ -227,8 +228,7 @@ def simulate_batch(mod, runs, stepping):
         max_at = 0.0
         max_da = 0.0
         done = 0.0
-        prev_mach = 0.0
-        prev_t = 0.0
+        prev_mach, prev_t = 0.0, 0.0
         stop = False
         while t < t_max and not stop:
             # gust held over the step, evaluated at the step start (eq 34); matrices of eq (35) too
@@ -290,27 +290,18 @@ def simulate_batch(mod, runs, stepping):
                     row[15] = y[2]
                     row[16] = aux[5]
                     n_rec[r] = j + 1
-                if mach >= mach_final:
-                    # linear interpolation of the crossing between the last two steps
-                    frac = (mach_final - prev_mach) / (mach - prev_mach) if mach > prev_mach else 1.0
-                    summary[r, 0] = prev_t + frac * (t - prev_t) if step > 0 else t
-                    summary[r, 1] = mach_final
-                    done = 1.0
+                lost = not (abs(y[5]) < 1.0 and abs(y[6]) < 10.0 and y[3] > -1000.0 and math.isfinite(y[0]))
+                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, lost, prev_mach, prev_t)
+                prev_mach, prev_t = mach, t  # for the next step's crossing
+                if end != GO_ON:
+                    summary[r, 0] = t_end
+                    summary[r, 1] = m_end
+                    done = 1.0 if end == REACHED else 0.0
                     stop = True
                     break
-                if not (abs(y[5]) < 1.0 and abs(y[6]) < 10.0 and y[3] > -1000.0 and math.isfinite(y[0])):
-                    summary[r, 0] = t
-                    summary[r, 1] = mach
-                    stop = True
-                    break
-                prev_mach = mach
-                prev_t = t
             if stop:
                 break
-            for i in range(N_STATE):
-                y[i] += dt / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
-            t += dt
-            step += 1
+            t, step = rk4_step(y, kk, t, dt, step, N_STATE)
         if done == 0.0 and summary[r, 0] == 0.0:
             summary[r, 0] = t
         summary[r, 2] = max_de
