@@ -57,6 +57,7 @@ from numba import get_num_threads, njit
 
 from spaceplane.environment import _gust_kernel as gk
 from spaceplane.kernels import rigidbody as rb
+from spaceplane.kernels.stepping import GO_ON, REACHED, end_of_step_start, rk4_step
 
 EXTRA_NAMES = ("elevator", "aileron", "rudder", "s")
 N_STATE = rb.N_RIGID + len(EXTRA_NAMES)
@@ -79,7 +80,7 @@ REC_NAMES = ("time_s", "mach", "h_m", "V_mps", "alpha_deg", "alpha_c_deg", "beta
 N_REC = len(REC_NAMES)
 SUM_NAMES = ("final_time_s", "final_mach", "completed", "max_abs_elevator_deg", "max_abs_aileron_deg",
              "max_abs_rudder_deg", "max_abs_beta_deg", "max_abs_phi_deg", "max_abs_q_deviation_percent",
-             "saturated_elevator", "saturated_aileron", "saturated_rudder", "n_steps")
+             "saturated_elevator", "saturated_aileron", "saturated_rudder", "n_steps", "lost_cause")
 N_SUM = len(SUM_NAMES)
 N_AUX = 17
 DEG = math.pi / 180.0
@@ -90,6 +91,14 @@ LOST_Q_RADPS = 10.0
 LOST_BETA_RAD = 0.5
 LOST_PHI_RAD = 1.4
 LOST_H_M = -1000.0
+#: Why a run stopped short of the final Mach number: the summary's ``lost_cause`` is an index into
+#: this (0: it reached the final Mach number). The thresholds above are checked at each step start in
+#: this order (a non-finite state first) and the first one reached names the cause; "time" is the
+#: time limit ``t_max`` reached below the final Mach number. The summary's ``final_mach`` of a lost run
+#: is the Mach number where it was lost.
+LOST_CAUSES = (None, "alpha", "q", "beta", "phi", "altitude", "non-finite", "time")
+(LOST_NONE, LOST_BY_ALPHA, LOST_BY_Q, LOST_BY_BETA, LOST_BY_PHI, LOST_BY_ALTITUDE, LOST_BY_NONFINITE,
+ LOST_BY_TIME) = range(len(LOST_CAUSES))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -141,6 +150,29 @@ def _actuator(c_raw, d, tau, lim, rate):
         dd = rate if dd > 0.0 else -rate
         sat = True
     return min(max(d, -lim), lim), dd, sat
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lost_cause(d_alpha, q, beta, phi, h, u):
+    """The :data:`LOST_CAUSES` index of the first loss threshold reached (0: none).
+
+    ``d_alpha = alpha - alpha_c``, ``q``, ``beta``, ``Phi`` [rad, rad/s], altitude ``h`` [m] and the
+    body speed ``u`` [m/s] at a step start.
+    """
+    if not (math.isfinite(u) and math.isfinite(d_alpha) and math.isfinite(q) and math.isfinite(beta)
+            and math.isfinite(phi) and math.isfinite(h)):
+        return LOST_BY_NONFINITE
+    if abs(d_alpha) >= LOST_ALPHA_RAD:
+        return LOST_BY_ALPHA
+    if abs(q) >= LOST_Q_RADPS:
+        return LOST_BY_Q
+    if abs(beta) >= LOST_BETA_RAD:
+        return LOST_BY_BETA
+    if abs(phi) >= LOST_PHI_RAD:
+        return LOST_BY_PHI
+    if h <= LOST_H_M:
+        return LOST_BY_ALTITUDE
+    return LOST_NONE
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -383,8 +415,7 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
         max_f = 0.0
         max_q = 0.0
         sat = np.zeros(3)
-        prev_mach = 0.0
-        prev_t = 0.0
+        prev_mach, prev_t = 0.0, 0.0
         done = False
         stop = False
         ng = 0
@@ -480,31 +511,25 @@ def simulate_serial(x0, par_all, aero_mach, aero, polar_mach, polar, atm, cl_all
                     row[26] = x[rb.I_X]
                     row[27] = x[rb.I_Y]
                     n_rec[r] += 1
-                if mach >= mach_final:
-                    frac = (mach_final - prev_mach) / (mach - prev_mach) if (mach > prev_mach and step > 0) else 1.0
-                    summary[r, 0] = prev_t + frac * (t - prev_t) if step > 0 else t
-                    summary[r, 1] = mach_final
-                    done = True
+                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], x[rb.I_H], x[rb.I_U])
+                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, cause != LOST_NONE, prev_mach,
+                                                      prev_t)
+                prev_mach, prev_t = mach, t  # for the next step's crossing
+                if end != GO_ON:
+                    summary[r, 0] = t_end
+                    summary[r, 1] = m_end
+                    done = end == REACHED
+                    if not done:
+                        summary[r, 13] = cause
                     stop = True
                     break
-                if not (abs(aux[2] - aux[3]) < LOST_ALPHA_RAD and abs(x[rb.I_Q]) < LOST_Q_RADPS
-                        and abs(aux[4]) < LOST_BETA_RAD and abs(aux[5]) < LOST_PHI_RAD and x[rb.I_H] > LOST_H_M
-                        and math.isfinite(x[rb.I_U])):
-                    summary[r, 0] = t
-                    summary[r, 1] = mach
-                    stop = True
-                    break
-                prev_mach = mach
-                prev_t = t
             if stop:
                 break
-            for i in range(n):
-                x[i] += dt / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
-            t += dt
-            step += 1
+            t, step = rk4_step(x, kk, t, dt, step, n)
         if not done and not stop:
             summary[r, 0] = t
             summary[r, 1] = aux[0]
+            summary[r, 13] = LOST_BY_TIME
         summary[r, 2] = 1.0 if done else 0.0
         summary[r, 3] = max_de
         summary[r, 4] = max_da

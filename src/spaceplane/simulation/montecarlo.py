@@ -31,6 +31,7 @@ user needs are re-exported here.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import math
@@ -54,6 +55,7 @@ from spaceplane.simulation.results_store import (  # noqa: F401  (re-exported: t
     FORMAT, SIXDOF_SUMMARY_DESCRIPTIONS, SIXDOF_SUMMARY_UNITS, SUMMARY_DESCRIPTIONS, SUMMARY_UNITS, Dataset,
     provenance, read_histories, read_summary, summary_columns)
 from spaceplane.simulation.sixdof_ascent import SixDofSetup
+from spaceplane.simulation.yaw_axis import loss_statistics
 from spaceplane.vehicles.loader import resolve_vehicle_path
 
 #: statistics of the ``--json`` summary
@@ -178,7 +180,9 @@ class CampaignResult:
 
         A 6-DOF campaign adds ``dof`` and the statistics of the issue's keys of ``simulate --dof 6
         --json``, with ``saturated_fraction``: per surface, the statistics over the runs of the
-        fraction of the time at a limit, and ``runs_saturated``, the fraction of runs that reach it.
+        fraction of the time at a limit, and ``runs_saturated``, the fraction of runs that reach it;
+        ``lost``: where (Mach) and why the lost runs were lost
+        (:func:`spaceplane.simulation.yaw_axis.loss_statistics`).
         """
         out = {"runs": int(self.runs), "seed": int(self.seed), "stable_fraction": self.stable_fraction}
         if self.dof == 6:
@@ -187,6 +191,7 @@ class CampaignResult:
                 out[c] = self.statistics(c)
             out["saturated_fraction"] = {k: {**self.statistics(f"saturated_{k}"), "runs_saturated": float(
                 np.mean(np.asarray(self.table[f"saturated_{k}"]) > 0))} for k in SURFACES}
+            out["lost"] = loss_statistics(self.table["final_mach"], self.table["lost_cause"])
         else:
             for c in JSON_COLUMNS:
                 out[c] = self.statistics(c)
@@ -313,13 +318,29 @@ def run_campaign(campaign: Campaign | None = None, *, runs: int | None = None, s
     prov = provenance(campaign, seed, runs, spec, histories)
     if setup is not None:
         _check_setup(setup, spec)
+    existed = out is not None and Path(out).exists()
+    fresh = out is not None and not (Path(out) / "manifest.json").exists()
     dataset = Dataset(out, prov, resume=resume) if out is not None else None
     try:
         return _fly(campaign, runs, seed, spec, dataset, out, batch, histories, workers, scheduler, client, setup,
                     progress, prov)
+    except SpaceplaneError:
+        if dataset is not None and fresh and not dataset.parts():  # e.g. no scheduler: nothing flown
+            dataset.close()
+            _discard(dataset.out, existed)
+        raise
     finally:
         if dataset is not None:
             dataset.close()
+
+
+def _discard(out: Path, existed: bool) -> None:
+    """Remove what a new campaign folder holds before its first run (the manifest, empty subfolders),
+    and the folder itself if this campaign created it: the same command can then be given again."""
+    (out / "manifest.json").unlink(missing_ok=True)
+    for folder in (out / "summary", out / "histories") + (() if existed else (out,)):
+        with contextlib.suppress(OSError):  # not there, or not empty: kept
+            folder.rmdir()
 
 
 def available_memory() -> int | None:
