@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from spaceplane import __version__
+from spaceplane._spawned import exit_with_parent
 from spaceplane.conditions import flight_conditions
 from spaceplane.io.atomic import atomic_directory, write_text_atomic
 from spaceplane.io.serialize import dumps
@@ -156,28 +157,6 @@ def _render(blob: bytes, path: str) -> dict:
     return save(pickle.loads(blob), path)  # a figure pickled by this same build, never an input file
 
 
-def _exit_with_parent(parent: int) -> None:
-    """Renderer initialiser: end this process as soon as the build that started it is gone.
-
-    A build killed by SIGKILL cannot shut its pool down; without this its renderers (and through
-    them multiprocessing's resource tracker, whose pipe they hold) lived on for minutes. Ctrl-C,
-    which the terminal sends to the whole process group, is left to the build (it shuts the pool
-    down and says ``aborted``) instead of printing a traceback from every renderer.
-    """
-    import os
-    import signal
-    import threading
-    import time as _time
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    def watch():
-        while os.getppid() == parent:
-            _time.sleep(0.5)
-        os._exit(0)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
-
-
 def _renderer(workers: int):
     import multiprocessing
     import os
@@ -185,7 +164,7 @@ def _renderer(workers: int):
 
     # "spawn": a fresh interpreter, safe beside numba's threads in this process
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_exit_with_parent, initargs=(os.getpid(),))
+                               initializer=exit_with_parent, initargs=(os.getpid(),))
 
 
 def build_report(vehicle, out_dir="report", *, seed: int = 0, quick: bool = False, progress=None,
