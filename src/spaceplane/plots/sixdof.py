@@ -103,6 +103,8 @@ def plot_demand_envelopes(mach, envelopes, limits_deg, surface: str, title: str,
         ax.set_yscale("log")
         top = max(limits_deg * 1.5, max(float(np.nanmax(v[2])) for v in envelopes.values()) * 1.2)
         ax.set_ylim(1e-3, top)
+        half = 0.5 * (mach[1] - mach[0]) if len(mach) > 1 else 0.5
+        ax.set_xlim(mach[0] - half, mach[-1] + half)  # the flown range, also where a surface never moved
         legend_below(ax, ncols=3)
         fig.suptitle(wrap_title(title, 100))
     return fig

@@ -47,8 +47,8 @@ TURBULENCE = ("dryden", "von-karman", "paper", "none")
 EARTH = ("flat", "spherical", "curved")
 #: Default RK4 step [s] (as §6; the actuators' 20 1/s and the placed short period are resolved).
 DEFAULT_DT_S = 0.04
-#: Mach bins of the demand envelope (lower edge, width, count).
-DEMAND_BINS = (1.0, 0.25, 44)
+#: Width of the demand envelope's Mach bins (:attr:`SixDofSetup.demand_bins`).
+DEMAND_BIN_WIDTH = 0.25
 HISTORY_UNITS = {name: unit for name, unit in zip(ck.REC_NAMES, (
     "s", "-", "m", "m/s", "deg", "deg", "deg", "deg", "deg", "deg/s", "deg/s", "deg/s", "Pa", "deg", "deg", "deg",
     "deg", "deg", "deg", "deg", "m/s", "m/s", "m/s", "deg/s", "kg", "N", "m", "m"))}
@@ -84,6 +84,20 @@ class SixDofSetup:
     gusts: object = None
 
     @property
+    def demand_bins(self) -> tuple[float, float, int]:
+        """Mach bins of the demand envelope (lower edge, width, count): :data:`DEMAND_BIN_WIDTH` wide,
+        from the bin edge below the initial Mach number to the bin holding the final one."""
+        w = DEMAND_BIN_WIDTH
+        lo = math.floor(self.base.initial.mach / w) * w
+        return lo, w, int((self.base.mach_final - lo) / w) + 1
+
+    @property
+    def demand_mach(self) -> np.ndarray:
+        """Centres of :attr:`demand_bins`."""
+        lo, w, n = self.demand_bins
+        return lo + w * (np.arange(n) + 0.5)
+
+    @property
     def limits_deg(self) -> dict:
         """Position and rate limits per surface [deg, deg/s]."""
         c = self.cl
@@ -101,8 +115,11 @@ class SixDofResult:
         Time histories (:data:`HISTORY_UNITS`).
     summary_values : Mapping[str, float]
         The kernel's summary (:data:`spaceplane.kernels.closedloop.SUM_NAMES`).
-    demand : ndarray (n_bins, 3)
-        Largest |command| per Mach bin [deg] (elevator about its trim, aileron, rudder).
+    demand : ndarray (n_bins, 6)
+        Largest |command| per Mach bin [deg] (elevator about its trim, aileron, rudder), then 1
+        where the surface was at a limit in that bin, else 0.
+    demand_mach : ndarray (n_bins,)
+        The bins' centres.
     seed : int or None
     options : Mapping
     limits_deg : Mapping
@@ -111,6 +128,7 @@ class SixDofResult:
     history: Mapping[str, np.ndarray]
     summary_values: Mapping[str, float]
     demand: np.ndarray
+    demand_mach: np.ndarray
     seed: int | None
     options: Mapping[str, object] = field(default_factory=dict)
     limits_deg: Mapping[str, tuple] = field(default_factory=dict)
@@ -303,7 +321,7 @@ def run_batch_sixdof(setup: SixDofSetup, rngs, *, record=True, chunk: int = 4, m
     mm0, mdm, mtab = sim.mach_m0, sim.mach_dm, sim.mach_table
     ff_mach = np.ascontiguousarray(base.ff_mach)
     ff_alpha = np.ascontiguousarray(base.ff_alpha)
-    d0, ddm, nd = DEMAND_BINS
+    d0, ddm, nd = setup.demand_bins
     def fly(start):  # one chunk: its gust normals drawn on its own thread, then the compiled loop
         idx = range(start, min(R, start + chunk))
         sub = [rngs[i] for i in idx]
@@ -345,7 +363,7 @@ def result_from_rows(setup: SixDofSetup, s, rows, demand, seed) -> SixDofResult:
     """
     history = {name: rows[:, i].copy() for i, name in enumerate(ck.REC_NAMES)}
     return SixDofResult(history=history, summary_values=dict(zip(ck.SUM_NAMES, map(float, s))), demand=demand,
-                        seed=seed, options=setup.options, limits_deg=setup.limits_deg)
+                        demand_mach=setup.demand_mach, seed=seed, options=setup.options, limits_deg=setup.limits_deg)
 
 
 def simulate_sixdof(vehicle, *, seed: int | None = 0, gains: str = "step1", turbulence: str = "dryden",

@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 
 from spaceplane.kernels.closedloop import LOST_CAUSES, SUM_NAMES
-from spaceplane.simulation.sixdof_ascent import DEMAND_BINS, run_batch_sixdof
+from spaceplane.simulation.sixdof_ascent import run_batch_sixdof
 
 #: "High Mach numbers" of §7: the upper half of the vehicle's flown Mach range (the NAL Spaceplane,
 #: 1.33 to 12: Mach 6.7 on, where its dutch roll and spiral are unstable, §4.2).
@@ -71,9 +71,8 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
     seed : int
         First seed.
     """
-    d0, ddm, nd = DEMAND_BINS
-    centres = d0 + ddm * (np.arange(nd) + 0.5)
-    out = {"mach": centres, "cases": {}}
+    # one vehicle, one flown Mach range: every case has the same bins
+    out = {"mach": next(iter(setups.values())).demand_mach, "cases": {}}
     col = {k: SUM_NAMES.index(k) for k in SUM_NAMES}
     for key, setup in setups.items():
         rngs = [np.random.default_rng(seed + i) for i in range(runs)]
