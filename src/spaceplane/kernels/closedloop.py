@@ -244,10 +244,9 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
             cd_c = cd_c * ad + polar[plo, j] + fp * (polar[phh, j] - polar[plo, j])
         v_dot = (T * math.cos(alpha_c) - Q * par[rb.P_S] * cd_c) / m - g * sg
         h_dot = V * sg
-        rho_up, a_up = rb.atmosphere(atm, par, h + 0.5)
-        rho_dn, a_dn = rb.atmosphere(atm, par, h - 0.5)
-        mach_dot = v_dot / asnd - V / (asnd * asnd) * (a_up - a_dn) * h_dot
-        q_dot = rho * V * v_dot + 0.5 * V * V * (rho_up - rho_dn) * h_dot
+        rho_h, a_h = rb.atmosphere_slopes(atm, par, h, rho)
+        mach_dot = v_dot / asnd - V / (asnd * asnd) * a_h * h_dot
+        q_dot = rho * V * v_dot + 0.5 * V * V * rho_h * h_dot
         kq = Kq * DEG / 1000.0
         q_ref += ((_lerp_slope(q_mach, q_gain, mach) * DEG / 1000.0 * (Q - cl[C_Q0])
                    + _lerp_slope(ff_mach, ff_alpha, mach)) * mach_dot + kq * q_dot)

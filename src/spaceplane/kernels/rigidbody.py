@@ -130,6 +130,22 @@ def _hermite(atm, row, h0, dh, h):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _hermite_slope(atm, row, h0, dh, h):
+    """d/dh of :func:`_hermite` (the end nodes' slopes beyond the grid)."""
+    n = atm.shape[1]
+    s = (h - h0) / dh
+    if s <= 0.0:
+        return atm[row + 1, 0]
+    if s >= n - 1:
+        return atm[row + 1, n - 1]
+    k = int(s)
+    t = (h - (h0 + k * dh)) / dh
+    t2 = t * t
+    return ((6.0 * t2 - 6.0 * t) / dh * (atm[row, k] - atm[row, k + 1]) + (3.0 * t2 - 4.0 * t + 1.0) * atm[row + 1, k]
+            + (3.0 * t2 - 2.0 * t) * atm[row + 1, k + 1])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _mach_cell(aero_mach, mach):
     """Rows ``lo, hi`` and the weight ``f`` of ``hi`` for linear interpolation in Mach (held at the
     ends); ``f`` has the dtype of ``mach``."""
@@ -390,6 +406,23 @@ def atmosphere(atm, par, h):
     rho = np.exp(par[P_LNRHO_OFF] + _hermite(atm, 0, par[P_ATM_H0], par[P_ATM_DH], h))
     a = par[P_A_SCALE] * _hermite(atm, 2, par[P_ATM_H0], par[P_ATM_DH], h)
     return rho, a
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def atmosphere_slopes(atm, par, h, rho):
+    """d rho / dh [kg/m^4] and d a / dh [1/s] of :func:`atmosphere` at ``h`` (real), given its ``rho``.
+
+    Parameters
+    ----------
+    atm : ndarray, shape (N_ATM, n_nodes)
+    par : ndarray, shape (N_PAR,)
+    h : float
+        Altitude [m].
+    rho : float
+        :func:`atmosphere`'s density at ``h``.
+    """
+    return (rho * _hermite_slope(atm, 0, par[P_ATM_H0], par[P_ATM_DH], h),
+            par[P_A_SCALE] * _hermite_slope(atm, 2, par[P_ATM_H0], par[P_ATM_DH], h))
 
 
 @njit(cache=True, error_model="numpy")
