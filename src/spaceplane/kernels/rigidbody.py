@@ -414,10 +414,8 @@ def atmosphere_slopes(atm, par, h, rho):
 
     Parameters
     ----------
-    atm : ndarray, shape (N_ATM, n_nodes)
-    par : ndarray, shape (N_PAR,)
-    h : float
-        Altitude [m].
+    atm, par, h : ndarray, ndarray, float
+        As :func:`atmosphere`.
     rho : float
         :func:`atmosphere`'s density at ``h``.
     """
