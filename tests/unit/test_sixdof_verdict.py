@@ -12,19 +12,19 @@ RUNS = 4
 LIMITS = {"elevator": (15.0, 30.0), "aileron": (12.0, 25.0), "rudder": (8.0, 10.0)}  # not the defaults
 
 
-def _case(rudder_peak_deg=2.0, aileron_peak_deg=1.0, top_mach=12.0, lost=0.0, lost_phi=0.0):
+def _case(rudder_peak_deg=2.0, aileron_peak_deg=1.0, top_mach=12.0, lost=0.0, lost_phi=0.0, lost_at=3.0):
     reached = MACH <= top_mach
     env = {}
     for surface, peak in (("elevator", 0.5), ("aileron", aileron_peak_deg), ("rudder", rudder_peak_deg)):
         mx = np.where(reached, peak, np.nan)
         env[surface] = (0.5 * mx, 0.9 * mx, mx)
-    # the runs' causes: the first lost_phi of them on Phi, the rest of the lost ones on alpha, lost at Mach 3
+    # the runs' causes: the first lost_phi of them on Phi, the rest of the lost ones on alpha, lost at lost_at
     n_lost, n_phi = round(lost * RUNS), round(lost_phi * RUNS)
     cause = np.array([LOST_CAUSES.index("phi")] * n_phi + [LOST_CAUSES.index("alpha")] * (n_lost - n_phi)
                      + [0] * (RUNS - n_lost))
     return {"envelope": env, "saturated_bins": np.zeros((RUNS, MACH.size, 3), bool), "limits_deg": LIMITS,
-            "p_unstable": lost, "lost": loss_statistics(np.where(cause > 0, 3.0, 12.0), cause),
-            "mach_range": (1.5, 10.0)}
+            "p_unstable": lost, "lost": loss_statistics(np.where(cause > 0, lost_at, 12.0), cause),
+            "lost_mach": np.full(n_lost, lost_at), "lost_cause": cause[:n_lost], "mach_range": (1.5, 10.0)}
 
 
 def _stats(**changes):
@@ -74,12 +74,18 @@ def test_aileron_saturation_is_reported_but_is_not_the_yaw_axis():
     assert v["aileron"]["peak_ratio"] == pytest.approx(20.0 / 12.0) and v["aileron"]["p_saturated"] == 1.0
 
 
-def test_a_lost_run_anywhere_is_not_sufficient():
-    v = yaw_verdict(_stats(lost=0.25, lost_phi=0.25), 5.75)
-    assert not v["sufficient"] and v["p_lost"] == 0.25
-    assert "(25.0 % on |Φ|), from Mach 3 (median 3," in v["reasons"][0]
-    v = yaw_verdict(_stats(lost=0.75, lost_phi=0.25), 5.75)  # the causes apart, each as a share of the runs
+def test_a_run_lost_at_high_mach_is_not_sufficient():
+    v = yaw_verdict(_stats(lost=0.25, lost_phi=0.25, lost_at=11.0), 5.75)
+    assert not v["sufficient"] and v["p_lost"] == v["p_lost_high"] == 0.25 and v["caveats"] == []
+    assert "(25.0 % on |Φ|), from Mach 11 (median 11," in v["reasons"][0]
+    v = yaw_verdict(_stats(lost=0.75, lost_phi=0.25, lost_at=11.0), 5.75)  # each cause as a share of the runs
     assert "(50.0 % on |α − α_c|, 25.0 % on |Φ|)" in v["reasons"][0]  # in the order of LOST_CAUSES
+
+
+def test_runs_lost_before_high_mach_qualify_the_answer_without_deciding_it():
+    v = yaw_verdict(_stats(lost=0.25, lost_phi=0.25, lost_at=3.0), 5.75)
+    assert v["sufficient"] and v["reasons"] == [] and v["p_lost"] == 0.25 and v["p_lost_high"] == 0.0
+    assert "(25.0 % on |Φ|), from Mach 3 (median 3," in v["caveats"][0] and "before Mach 5.75" in v["caveats"][0]
 
 
 def test_no_run_reaching_high_mach_is_not_sufficient():

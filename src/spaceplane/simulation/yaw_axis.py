@@ -92,6 +92,7 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
             "p_unstable": float(np.mean(~completed)),
             "lost": lost,
             "lost_mach": summ[~completed, col["final_mach"]],
+            "lost_cause": summ[~completed, col["lost_cause"]].astype(np.int64),
             "max_rudder_deg": float(np.max(summ[:, col["max_abs_rudder_deg"]])),
             "max_aileron_deg": float(np.max(summ[:, col["max_abs_aileron_deg"]])),
             "max_beta_deg": float(np.max(summ[:, col["max_abs_beta_deg"]])),
@@ -117,33 +118,48 @@ def high_mach(stats) -> float:
     return lo + HIGH_MACH_FRACTION * (hi - lo)
 
 
+def _loss_reason(key, lost_mach, lost_cause, of) -> str:
+    """'x % of the runs of the g/s case are lost (y % on ..., ...), from Mach ... (median, 5th to 95th)'."""
+    lost = loss_statistics(lost_mach, lost_cause)
+    m = lost["mach"]
+    return (f"{100 * lost['runs'] / of:.1f} % of the runs of the {key[0]}/{key[1]} case are lost ("
+            + ", ".join(f"{100 * c / of:.1f} % on {CAUSE_LABELS[name]}" for name, c in lost["by"].items() if c)
+            + f"), from Mach {m['min']:.3g} (median {m['median']:.3g}, 5th to 95th percentile {m['p5']:.3g} to "
+            f"{m['p95']:.3g})")
+
+
 def yaw_verdict(stats, mach_high: float) -> dict:
     """The plain answer to §7 from the campaign numbers: is the yaw-axis control sufficient at high Mach?
 
     Sufficient only if, in every case (gains x severity): some run reaches ``mach_high``; no run is
-    lost (anywhere along the ascent: the lateral motion must survive the climb to get there); and at
-    Mach >= ``mach_high`` no run's rudder command reaches the rudder's position limit and no run has
-    the rudder at a position or rate limit. Nothing here depends on the vehicle beyond the numbers.
+    lost at Mach >= ``mach_high``; and there no run's rudder command reaches the rudder's position
+    limit and no run has the rudder at a position or rate limit. Runs lost before ``mach_high`` do not
+    decide the high-Mach answer but qualify it (``caveats``): the high-Mach figures are those of the
+    runs that get there. Nothing here depends on the vehicle beyond the numbers.
 
     Parameters
     ----------
     stats : dict
         From :func:`campaign_statistics` (or the same keys: ``mach`` bin centres; per case
         ``envelope[surface]`` = (median, p95, max) per bin, ``saturated_bins`` (runs, bins, 3),
-        ``limits_deg``, ``p_unstable``, ``lost`` as :func:`loss_statistics`).
+        ``limits_deg``, ``p_unstable``, ``lost`` as :func:`loss_statistics`, ``lost_mach`` and
+        ``lost_cause``: each lost run's Mach number and cause index).
     mach_high : float
         Lower edge of "high Mach numbers".
 
     Returns
     -------
     dict
-        ``sufficient``; ``reasons`` (why not, one string each); per surface (aileron, rudder) at high
+        ``sufficient``; ``reasons`` (why not, one string each); ``caveats`` (runs lost before high
+        Mach); per surface (aileron, rudder) at high
         Mach the largest command as a fraction of its position limit (``peak_ratio``) with its case
         (``peak_case``) and the largest fraction of runs of a case at a limit (``p_saturated``);
-        ``p_lost`` (largest over the cases) and ``unreached`` (cases with no run at high Mach).
+        ``p_lost`` (largest over the cases, anywhere), ``p_lost_high`` (lost at high Mach) and
+        ``unreached`` (cases with no run at high Mach).
     """
     hi = np.asarray(stats["mach"]) >= mach_high
-    out = {"sufficient": True, "reasons": [], "mach_high": float(mach_high), "unreached": [], "p_lost": 0.0}
+    out = {"sufficient": True, "reasons": [], "caveats": [], "mach_high": float(mach_high), "unreached": [],
+           "p_lost": 0.0, "p_lost_high": 0.0}
     for j, surface in ((1, "aileron"), (2, "rudder")):
         out[surface] = {"peak_ratio": 0.0, "peak_case": None, "p_saturated": 0.0, "p_saturated_case": None}
     for key, c in stats["cases"].items():
@@ -170,15 +186,20 @@ def yaw_verdict(stats, mach_high: float) -> dict:
     if out["unreached"]:
         out["reasons"].append("no run of the " + ", ".join(f"{g}/{s}" for g, s in out["unreached"])
                               + f" case(s) reaches Mach {mach_high:.3g}")
-    if out["p_lost"] > 0.0:
-        key = next(k for k, c in stats["cases"].items() if c is worst)
-        lost = worst["lost"]
-        m = lost["mach"]
-        where = (f", from Mach {m['min']:.3g} (median {m['median']:.3g}, 5th to 95th percentile {m['p5']:.3g} to "
-                 f"{m['p95']:.3g})" if lost["runs"] else "")
-        out["reasons"].append(f"{100 * out['p_lost']:.1f} % of the runs of the {key[0]}/{key[1]} case are lost ("
-                              + ", ".join(f"{100 * c / lost['of']:.1f} % on {CAUSE_LABELS[name]}"
-                                          for name, c in lost["by"].items() if c) + f"){where}")
+    for high, into in ((True, out["reasons"]), (False, out["caveats"])):
+        worst_part = None  # (fraction of the case's runs, key, Mach numbers, causes) lost at / before high Mach
+        for key, c in stats["cases"].items():
+            lm, lc = np.asarray(c["lost_mach"], float), np.asarray(c["lost_cause"], np.int64)
+            part = (lm >= mach_high) == high
+            frac = float(np.sum(part)) / max(c["lost"]["of"], 1)
+            if frac > 0.0 and (worst_part is None or frac > worst_part[0]):
+                worst_part = (frac, key, lm[part], lc[part], c["lost"]["of"])
+        if worst_part is not None:
+            frac, key, lm, lc, of = worst_part
+            if high:
+                out["p_lost_high"] = frac
+            into.append(_loss_reason(key, lm, lc, of) + ("" if high else f", before Mach {mach_high:.3g}: the "
+                                                         "high-Mach figures are those of the runs that get there"))
     if r["peak_ratio"] >= 1.0:
         out["reasons"].append(f"the rudder command reaches {100 * r['peak_ratio']:.0f} % of its position limit "
                               f"({r['peak_case'][0]}/{r['peak_case'][1]})")

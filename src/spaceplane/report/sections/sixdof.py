@@ -81,6 +81,7 @@ def build(ctx):
     answer = "sufficient" if vd["sufficient"] else "not sufficient"
     r, a = vd["rudder"], vd["aileron"]
     why = (" It is not, because " + esc("; ".join(vd["reasons"])) + ".") if vd["reasons"] else ""
+    but = (" But " + esc("; ".join(vd["caveats"])) + ".") if vd["caveats"] else ""
     figures_hi = ""
     if r["peak_case"] is not None:
         figures_hi = (f" At Mach ≥ {mh:.3g}, over the runs that get there, the largest rudder command is "
@@ -90,15 +91,15 @@ def build(ctx):
                       f"{100 * a['peak_ratio']:.1f} % of its limit, at a limit in at most {100 * a['p_saturated']:.1f} % "
                       "of the runs.")
     html.append(f"<p><b>The answer to §7.</b> With the stated actuator limits the yaw-axis control is {answer} at "
-                f"high Mach numbers (Mach ≥ {mh:.3g}, the upper half of the flown Mach range).{why}{figures_hi} "
+                f"high Mach numbers (Mach ≥ {mh:.3g}, the upper half of the flown Mach range).{why}{figures_hi}{but} "
                 f"At most {100 * vd['p_lost']:.1f} % of the runs of a case are lost anywhere along the ascent "
                 f"(a run is lost when α departs from α_c by {LOST_ALPHA_RAD:g} rad, |q| exceeds "
                 f"{LOST_Q_RADPS:g} rad/s, |β| {LOST_BETA_RAD:g} rad ({np.degrees(LOST_BETA_RAD):.1f}°) or |Φ| {LOST_PHI_RAD:g} rad ({np.degrees(LOST_PHI_RAD):.1f}°), "
                 f"the altitude falls below {LOST_H_M:g} m, or the time limit comes before the final Mach number; the "
                 "table gives the threshold that stopped each lost run and the Mach numbers where they were lost, "
                 "checked at every step, the first threshold reached named). The verdict needs, in every case, runs that reach high "
-                "Mach, no lost run, and no rudder command at or beyond its position limit nor a rudder at a position "
-                "or rate limit there. A saturated step is one where the command is beyond the position limit or the "
+                "Mach, no run lost there, and no rudder command at or beyond its position limit nor a rudder at a "
+                "position or rate limit there; runs lost before high Mach are stated beside it. A saturated step is one where the command is beyond the position limit or the "
                 "rate is at its limit. MIL-F-8785C's intensities fall with altitude (light: zero above 45 000 ft, "
                 "13.7 km; moderate: above 65 000 ft, 19.8 km), so a case without gusts at the high-Mach altitudes "
                 "does not test the rudder there.</p>")
