@@ -57,7 +57,8 @@ from numba import get_num_threads, njit
 
 from spaceplane.environment import _gust_kernel as gk
 from spaceplane.kernels import rigidbody as rb
-from spaceplane.kernels.stepping import GO_ON, REACHED, end_of_step_start, rk4_step
+from spaceplane.kernels.stepping import (GO_ON, LOST_ALPHA_RAD, LOST_BETA_RAD, LOST_H_M, LOST_PHI_RAD,
+                                         LOST_Q_RADPS, REACHED, end_of_step_start, rk4_step)
 
 EXTRA_NAMES = ("elevator", "aileron", "rudder", "s")
 N_STATE = rb.N_RIGID + len(EXTRA_NAMES)
@@ -84,15 +85,9 @@ SUM_NAMES = ("final_time_s", "final_mach", "completed", "max_abs_elevator_deg", 
 N_SUM = len(SUM_NAMES)
 N_AUX = 17
 DEG = math.pi / 180.0
-#: A run is lost (and stops) when |alpha - alpha_c| [rad], |q| [rad/s], |beta| [rad] or |Phi| [rad]
-#: reaches these, or the altitude falls below LOST_H_M [m].
-LOST_ALPHA_RAD = 1.0
-LOST_Q_RADPS = 10.0
-LOST_BETA_RAD = 0.5
-LOST_PHI_RAD = 1.4
-LOST_H_M = -1000.0
 #: Why a run stopped short of the final Mach number: the summary's ``lost_cause`` is an index into
-#: this (0: it reached the final Mach number). The thresholds above are checked at each step start in
+#: this (0: it reached the final Mach number). The thresholds (LOST_*, of
+#: :mod:`spaceplane.kernels.stepping`) are checked at each step start in
 #: this order (a non-finite state first) and the first one reached names the cause; "time" is the
 #: time limit ``t_max`` reached below the final Mach number. The summary's ``final_mach`` of a lost run
 #: is the Mach number where it was lost.
@@ -103,26 +98,20 @@ LOST_CAUSES = (None, "alpha", "q", "beta", "phi", "altitude", "non-finite", "tim
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _lerp(grid, table, x):
-    """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends."""
+    """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends, and its slope
+    d table / dx: zero where it is held beyond the ends, the end cell's on an end node (within 1e-9
+    of a cell: a flight starting on the first node climbs into the first cell)."""
     lo, hi, f = rb._mach_cell(grid, x)
-    return table[lo] + f * (table[hi] - table[lo])
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _lerp_slope(grid, table, x):
-    """Slope d table / dx of :func:`_lerp` at ``x``: zero where it is held beyond the ends, the end
-    cell's slope on an end node (within 1e-9 of a cell: a flight starting on the first node climbs
-    into the first cell)."""
+    value = table[lo] + f * (table[hi] - table[lo])
     n = grid.shape[0]
     if n < 2:
-        return 0.0
+        return value, 0.0
     tol = 1e-9 * (grid[n - 1] - grid[0]) / (n - 1)
     if x < grid[0] - tol or x > grid[n - 1] + tol:
-        return 0.0
-    lo, hi, _ = rb._mach_cell(grid, x)
+        return value, 0.0
     if hi == lo:
         lo, hi = (0, 1) if lo == 0 else (n - 2, n - 1)
-    return (table[hi] - table[lo]) / (grid[hi] - grid[lo])
+    return value, (table[hi] - table[lo]) / (grid[hi] - grid[lo])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -198,8 +187,9 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
     lo, hi, f = rb._mach_cell(sched_mach, mach)
     # dynamic-pressure controller (eq A3-1) or a held alpha
     if cl[C_QLOOP] > 0.5:
-        Kq = _lerp(q_mach, q_gain, mach)
-        alpha_c = Kq * DEG / 1000.0 * (Q - cl[C_Q0]) + _lerp(ff_mach, ff_alpha, mach)
+        Kq, Kq_m = _lerp(q_mach, q_gain, mach)  # and their slopes in Mach, for alpha_c's rate below
+        a_ff, a_ff_m = _lerp(ff_mach, ff_alpha, mach)
+        alpha_c = Kq * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff
     else:
         alpha_c = cl[C_AHOLD]
     # thrust: eq (14) ramp, then eq (12); mass flow from eq (13)
@@ -226,8 +216,10 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
         plo, phh, fp = rb._mach_cell(polar_mach, mach)
         nc = polar.shape[1] // 2
         ad = alpha_c / DEG
+        cd_c = 0.0
         cl_c = 0.0
         for j in range(nc - 1, -1, -1):
+            cd_c = cd_c * ad + polar[plo, j] + fp * (polar[phh, j] - polar[plo, j])
             cl_c = cl_c * ad + polar[plo, nc + j] + fp * (polar[phh, nc + j] - polar[plo, nc + j])
         g = par[rb.P_G0]
         if par[rb.P_EARTH] > 0.5 and par[rb.P_EARTH] < 1.5:
@@ -239,17 +231,13 @@ def _stage(t, x, ug, vg, wg, pg, ext, cl, par, aero_mach, aero, polar_mach, pola
         q_ref = ((T * math.sin(alpha_c) + Q * par[rb.P_S] * cl_c) / (m * V) - g * cg / V) * math.cos(phi)
         # and alpha_c's own rate along that climb (theta = gamma + alpha): eq (A3-1) differentiated,
         # with the speed and Q rates of the point mass at alpha_c (eqs 38, 40, 3)
-        cd_c = 0.0
-        for j in range(nc - 1, -1, -1):
-            cd_c = cd_c * ad + polar[plo, j] + fp * (polar[phh, j] - polar[plo, j])
         v_dot = (T * math.cos(alpha_c) - Q * par[rb.P_S] * cd_c) / m - g * sg
         h_dot = V * sg
         rho_h, a_h = rb.atmosphere_slopes(atm, par, h, rho)
         mach_dot = v_dot / asnd - V / (asnd * asnd) * a_h * h_dot
         q_dot = rho * V * v_dot + 0.5 * V * V * rho_h * h_dot
         kq = Kq * DEG / 1000.0
-        q_ref += ((_lerp_slope(q_mach, q_gain, mach) * DEG / 1000.0 * (Q - cl[C_Q0])
-                   + _lerp_slope(ff_mach, ff_alpha, mach)) * mach_dot + kq * q_dot)
+        q_ref += (Kq_m * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff_m) * mach_dot + kq * q_dot
     # trim deflection at (alpha_c, q_ref), with the Mach rows the rigid body uses
     la, ha, fa = rb._mach_cell(aero_mach, mach)
     cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])

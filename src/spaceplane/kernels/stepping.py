@@ -58,6 +58,14 @@ def crossing_time(mach_final, mach, prev_mach, t, prev_t, step):
     return prev_t + frac * (t - prev_t)
 
 
+#: A run is lost (and stops) when |alpha - alpha_c| [rad] (§6: |d_alpha|), |q| [rad/s] (§6: |d_q|),
+#: and in the 6-DOF |beta| [rad] or |Phi| [rad], reach these, or the altitude falls below LOST_H_M [m].
+LOST_ALPHA_RAD = 1.0
+LOST_Q_RADPS = 10.0
+LOST_BETA_RAD = 0.5
+LOST_PHI_RAD = 1.4
+LOST_H_M = -1000.0
+
 #: Outcomes of :func:`end_of_step_start`.
 GO_ON, REACHED, LOST = 0, 1, 2
 

@@ -20,7 +20,8 @@ import numpy as np
 from numba import njit, prange
 
 from spaceplane.kernels.pointmass import PolarTable, cell, point_mass_rates, polar, ramped_thrust
-from spaceplane.kernels.stepping import GO_ON, REACHED, end_of_step_start, rk4_step
+from spaceplane.kernels.stepping import (GO_ON, LOST_ALPHA_RAD, LOST_H_M, LOST_Q_RADPS, REACHED, end_of_step_start,
+                                         rk4_step)
 
 N_STATE = 9
 #: What every run shares: Q0 [Pa], S [m^2], g [m/s^2], R [m], the ramp duration [s] of eq (14),
@@ -307,7 +308,8 @@ def simulate_batch(mod, runs, stepping):
                     row[15] = y[2]
                     row[16] = aux[5]
                     n_rec[r] = j + 1
-                lost = not (abs(y[5]) < 1.0 and abs(y[6]) < 10.0 and y[3] > -1000.0 and math.isfinite(y[0]))
+                lost = not (abs(y[5]) < LOST_ALPHA_RAD and abs(y[6]) < LOST_Q_RADPS and y[3] > LOST_H_M
+                            and math.isfinite(y[0]))
                 end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, lost, prev_mach, prev_t)
                 prev_mach, prev_t = mach, t  # for the next step's crossing
                 if end != GO_ON:
