@@ -38,6 +38,15 @@ def test_a_section_built_apart_gives_the_same_page(tmp_path, nal, two_sections):
     assert "in a second process" in steps[1][0] and steps[-1][0] == "drawing the figures"
 
 
+def test_a_vehicle_that_cannot_be_handed_over_is_built_here(tmp_path, nal, two_sections, monkeypatch):
+    monkeypatch.setattr(builder, "_vehicle_blob", lambda vehicle, conditions: None)  # as for an unpicklable one
+    steps = []
+    summary = builder.build_report(nal, tmp_path / "r", progress=lambda *a: steps.append(a))
+    assert set(summary["section_seconds"]) >= {"trajectory", "qcontrol"}
+    assert not any("second process" in s[0] for s in steps)
+    assert 'id="qcontrol"' in (tmp_path / "r" / "index.html").read_text()
+
+
 def test_an_error_in_the_section_process_reaches_the_build_and_leaves_nothing(tmp_path, nal, two_sections, monkeypatch):
     from spaceplane.vehicles import vehicle_from_dict  # noqa: F401  (the vehicle is rebuilt in the child)
 

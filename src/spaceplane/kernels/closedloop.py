@@ -115,6 +115,9 @@ __all__ = [
     "LOST_BY_NONFINITE",
     "LOST_BY_TIME",
     "simulate_serial",
+    "kernel_array",
+    "run_serial",
+    "compile_kernel",
     "simulate_batch",
     "map_on_threads",
 ]
@@ -919,6 +922,114 @@ _PER_RUN = frozenset(
 )
 
 
+def kernel_array(a) -> np.ndarray:
+    """An array argument as :func:`simulate_serial` takes it: float64, C-contiguous and writable.
+
+    numba compiles one machine code per argument type, and an array's type includes its layout and
+    whether it is read-only (a vehicle's tables are): an array that is not so is copied, so that
+    every call, whatever vehicle and options it comes from, has one signature, compiled (or loaded
+    from the cache) once, as :func:`compile_kernel` does ahead of a batch.
+
+    Parameters
+    ----------
+    a : array_like
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> table = np.arange(6.0).reshape(2, 3)
+    >>> table.flags.writeable = False                            # as a vehicle's frozen tables
+    >>> k = kernel_array(table)
+    >>> bool(k.flags.writeable), bool(k.flags.c_contiguous), bool(np.array_equal(k, table))
+    (True, True, True)
+    >>> fresh = np.zeros((2, 3))
+    >>> kernel_array(fresh) is fresh                             # already so: no copy
+    True
+    """
+    return np.require(a, dtype=np.float64, requirements=("C", "W"))
+
+
+def run_serial(*args):
+    """:func:`simulate_serial` with its array arguments through :func:`kernel_array`.
+
+    Every caller goes through here, so that the kernel is compiled for one signature.
+
+    Parameters
+    ----------
+    *args
+        The arguments of :func:`simulate_serial`, in its order.
+
+    Returns
+    -------
+    summary, history, n_rec, demand : as :func:`simulate_serial`
+
+    Examples
+    --------
+    A batch of no run returns empty results (what :func:`compile_kernel` calls):
+
+    >>> summary = compile_kernel()[0]
+    >>> summary.shape == (0, N_SUM)
+    True
+    """
+    return simulate_serial(*(kernel_array(a) if isinstance(a, np.ndarray) else a for a in args))
+
+
+def compile_kernel():
+    """Compile :func:`simulate_serial` (or load it from numba's cache) with a batch of no run.
+
+    A process can so compile the 6-DOF kernel, the package's longest compile, while another
+    prepares the batches that will use it (the report does, in its second process). The arguments
+    have the dimensions and types of every call (:func:`run_serial`).
+
+    Returns
+    -------
+    summary, history, n_rec, demand : as :func:`simulate_serial`, with no row
+
+    Examples
+    --------
+    >>> before = len(simulate_serial.signatures)
+    >>> n_rec = compile_kernel()[2]
+    >>> n_rec.shape, len(simulate_serial.signatures) == max(before, 1)   # one signature, whatever called first
+    ((0,), True)
+    """
+    row, table = np.zeros(1), np.zeros((1, 1))
+    return run_serial(
+        np.zeros((0, N_STATE)),  # x0
+        np.zeros((0, rb.N_PAR)),  # par_all
+        row,  # aero_mach
+        table,  # aero
+        row,  # polar_mach
+        table,  # polar
+        table,  # atm
+        np.zeros((0, N_CL)),  # cl_all
+        row,  # sched_mach
+        np.zeros((0, 1, 6)),  # K_all
+        row,  # q_mach
+        np.zeros((0, 1)),  # q_gain_all
+        row,  # ff_mach
+        row,  # ff_alpha
+        0.0,  # env_h0
+        1.0,  # env_dh
+        table,  # env
+        0.0,  # mach_m0
+        1.0,  # mach_dm
+        table,  # mtab
+        np.zeros((0, 1)),  # noise
+        table,  # g_table
+        table,  # g_coef
+        np.zeros((0, 1)),  # gust_z
+        np.zeros((1, 3)),  # ext
+        0.04,  # dt
+        0.0,  # t_max
+        1.0,  # mach_final
+        1,  # record_every
+        1,  # n_record
+        0.0,  # demand_m0
+        1.0,  # demand_dm
+        1,  # n_demand
+    )
+
+
 def simulate_batch(
     x0,
     par_all,
@@ -1007,11 +1118,11 @@ def simulate_batch(
     )
     R = x0.shape[0]
     if R <= 1:  # nothing to share out (and an empty batch gives empty arrays)
-        return simulate_serial(*args)
+        return run_serial(*args)
     size = -(-R // (4 * get_num_threads()))  # a few chunks per thread: runs that stop early leave none idle
 
     def chunk(lo):
-        return simulate_serial(*(a[lo : lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
+        return run_serial(*(a[lo : lo + size] if i in _PER_RUN else a for i, a in enumerate(args)))
 
     parts = map_on_threads(chunk, range(0, R, size))
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(4))

@@ -173,8 +173,10 @@ class ReportContext:
 
 
 #: Sections built in a process of their own while this one builds the others: the 6-DOF campaign,
-#: the longest to compute and, on a first run, to compile. Started once the first section (the
-#: ascent, whose kernel both processes need) is done, so that its kernel is compiled only once.
+#: the longest to compute and, on a first run, to compile. The process starts with the report and
+#: first compiles the section's own kernel (its module's ``compile_kernels()``) while this one flies
+#: the ascent; the section itself starts once the first section (the ascent, whose kernel both
+#: processes need) is done, so that the ascent's kernel is compiled only once.
 PARALLEL_SECTIONS = ("sixdof",)
 #: Wall time [s] of the first report's numba compiles on 2 cores: the cold report minus the warm one,
 #: as ``benchmarks/bench_report.py`` measures it (scaled to the idle machine by its load factor) and
@@ -211,9 +213,9 @@ def _mappingproxy(d):
     return MappingProxyType(d)
 
 
-def _vehicle_blob(vehicle, conditions) -> bytes:
+def _vehicle_blob(vehicle, conditions) -> bytes | None:
     """The vehicle and its reference points pickled for a section process of this build (never written,
-    never read from a file)."""
+    never read from a file), or None for an object built in code that does not pickle."""
     import copyreg
     import io
     import pickle
@@ -223,8 +225,21 @@ def _vehicle_blob(vehicle, conditions) -> bytes:
     pickler = pickle.Pickler(buf, protocol=pickle.HIGHEST_PROTOCOL)
     pickler.dispatch_table = copyreg.dispatch_table.copy()
     pickler.dispatch_table[MappingProxyType] = lambda m: (_mappingproxy, (dict(m),))
-    pickler.dump((vehicle, conditions))
+    try:
+        pickler.dump((vehicle, conditions))
+    except Exception:  # noqa: BLE001 - whatever fails to pickle: the sections are built in this process
+        return None
     return buf.getvalue()
+
+
+def _compile_kernels(names) -> None:
+    """Section process, first job: compile (or load) the kernels of the sections ``names`` that say
+    how (a module-level ``compile_kernels()``), before their data are ready."""
+    for name in names:
+        module = importlib.import_module(f"spaceplane.report.sections.{name}")
+        warm = getattr(module, "compile_kernels", None)
+        if warm is not None:
+            warm()
 
 
 def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
@@ -242,20 +257,14 @@ def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
     return section, ctx.files, ctx.figures, time.perf_counter() - t0
 
 
-def _section_pool(vehicle, conditions):
-    """A one-process pool for :data:`PARALLEL_SECTIONS`, or None (one core, or a vehicle that cannot be
-    handed over)."""
+def _section_pool():
+    """A one-process pool for :data:`PARALLEL_SECTIONS` (its jobs run in the order given), or None on one core."""
     import multiprocessing
     import os
 
     if _cores() < 2 or not PARALLEL_SECTIONS:
-        return None, None
-    try:
-        blob = _vehicle_blob(vehicle, conditions)
-    except Exception:  # noqa: BLE001 - an object built in code that does not pickle: build every section here
-        return None, None
-    pool = multiprocessing.get_context("spawn").Pool(1, initializer=exit_with_parent, initargs=(os.getpid(),))
-    return pool, blob
+        return None
+    return multiprocessing.get_context("spawn").Pool(1, initializer=exit_with_parent, initargs=(os.getpid(),))
 
 
 def _render(blob: bytes, path: str) -> dict:
@@ -330,14 +339,22 @@ def build_report(
         n_render = min(2, max(0, _cores() - 1)) if render_workers is None else render_workers
         renderer = _renderer(n_render) if n_render > 0 else None
         ctx = ReportContext(vehicle=vehicle, out=tmp, reference=reference, seed=seed, quick=quick, renderer=renderer)
-        conditions = ctx.conditions
         built = {}
         timings = {}
         n_steps = len(SECTIONS) + 1
-        pool, blob = _section_pool(vehicle, conditions) if render_workers != 0 else (None, None)
+        # the section process starts first and compiles its kernels while this one flies the ascent
+        pool = _section_pool() if render_workers != 0 else None
         apart: dict[str, Any] = {}  # section name -> AsyncResult of its process
         failed = True
         try:
+            if pool is not None:
+                pool.apply_async(_compile_kernels, (PARALLEL_SECTIONS,))
+            conditions = ctx.conditions
+            blob = _vehicle_blob(vehicle, conditions) if pool is not None else None
+            if pool is not None and blob is None:  # cannot be handed over: every section is built here
+                pool.terminate()
+                pool.join()
+                pool = None
             for i, name in enumerate(SECTIONS):
                 module = importlib.import_module(f"spaceplane.report.sections.{name}")
                 if pool is not None and name in PARALLEL_SECTIONS:

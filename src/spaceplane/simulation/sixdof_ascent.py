@@ -669,7 +669,7 @@ def run_batch_sixdof(
         K = setup.K[None] * gs[list(idx)][:, None, None]
         qg = base.q_gain[None] * qs[list(idx)][:, None]
         par = np.tile(m.par, (len(sub), 1))
-        return ck.simulate_serial(
+        return ck.run_serial(
             X0,
             par,
             m.aero_mach,

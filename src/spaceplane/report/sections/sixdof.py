@@ -6,7 +6,14 @@ from __future__ import annotations
 import numpy as np
 
 from spaceplane.errors import SpaceplaneError
-from spaceplane.kernels.closedloop import LOST_ALPHA_RAD, LOST_BETA_RAD, LOST_H_M, LOST_PHI_RAD, LOST_Q_RADPS
+from spaceplane.kernels.closedloop import (
+    LOST_ALPHA_RAD,
+    LOST_BETA_RAD,
+    LOST_H_M,
+    LOST_PHI_RAD,
+    LOST_Q_RADPS,
+    compile_kernel,
+)
 from spaceplane.plots.sixdof import plot_demand_envelopes
 from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
@@ -14,7 +21,18 @@ from spaceplane.simulation.launch_sites import compare_launch_sites
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof
 from spaceplane.simulation.yaw_axis import CAUSE_LABELS, campaign_statistics, high_mach, yaw_verdict
 
-__all__ = ["TITLE", "TITLE_OTHER", "RUNS", "SEVERITIES", "LAUNCH_RUNS", "build", "zero_above_m", "answer", "loss_cells"]
+__all__ = [
+    "TITLE",
+    "TITLE_OTHER",
+    "RUNS",
+    "SEVERITIES",
+    "LAUNCH_RUNS",
+    "compile_kernels",
+    "build",
+    "zero_above_m",
+    "answer",
+    "loss_cells",
+]
 
 TITLE = "6-DOF ascent in turbulence (the paper's future work)"
 #: The title for a vehicle without the paper's published data.
@@ -25,6 +43,20 @@ RUNS = 100
 SEVERITIES = ("light", "moderate", "severe")
 #: Runs per launch site (the same seeds at each).
 LAUNCH_RUNS = 20
+
+
+def compile_kernels() -> None:
+    """Compile (or load from the cache) the 6-DOF closed-loop kernel this section flies, before its
+    set-ups are ready (:func:`spaceplane.kernels.closedloop.compile_kernel`).
+
+    Examples
+    --------
+    >>> from spaceplane.kernels.closedloop import simulate_serial
+    >>> compile_kernels()
+    >>> len(simulate_serial.signatures)                          # one machine code for every batch
+    1
+    """
+    compile_kernel()
 
 
 def build(ctx):
