@@ -11,19 +11,12 @@ from typing import Any
 import numpy as np
 
 from spaceplane.aerodynamics.polar import Polar
-from spaceplane.environment.atmosphere import ATMOSPHERES
 from spaceplane.errors import VehicleFileError
 from spaceplane.io.toml import Table, _did_you_mean, decode_utf8, parse_toml, read_bytes_limited
 from spaceplane.mach_table import MachTable
 from spaceplane.propulsion import RationalFactor, SeparableRationalEngine
 from spaceplane.vehicles.model import (
     DEFAULT_ACTUATORS,
-    DERIVATIVE_NAMES,
-    GOAL_MODES,
-    HQ_CATEGORIES,
-    HQ_CLASSES,
-    OSCILLATORY_GOALS,
-    SURFACES,
     Actuator,
     AscentSpec,
     DesignSpec,
@@ -33,6 +26,22 @@ from spaceplane.vehicles.model import (
     Vehicle,
     inertia_tensor,
 )
+from spaceplane.vehicles.schema import (
+    AXES,
+    DERIVATIVE_LIMIT,
+    DESIGN_REGIONS,
+    MAX_LENGTH_M,
+    MAX_MASS_KG,
+    MIN_ASCENT_Q_PA,
+    RANGES,
+    SCHEMA_VERSION,
+    USUAL,
+    Key,
+    TableSpec,
+    table_spec,
+)
+
+_SCHEMA_DEFAULT = object()
 
 __all__ = [
     "SCHEMA_VERSION",
@@ -54,7 +63,6 @@ __all__ = [
     "MIN_ASCENT_Q_PA",
 ]
 
-SCHEMA_VERSION = 1
 EMBEDDED = {
     "nal-spaceplane": "nal_spaceplane.toml",
     # Textbook aircraft for the general rigid-vehicle equations, every number sourced.
@@ -64,96 +72,65 @@ EMBEDDED = {
     "winged-cone": "winged_cone.toml",
 }
 
-#: Plausible ranges of the physical quantities of a vehicle file (SI; documented in
-#: docs/vehicle-format.md). Outside them the loader refuses the file naming the key and the range:
-#: a mass of 1e-29 kg or a gravity of 1e30 m/s^2 gave roots of 4e10 1/s and thrusts of 4e35 N.
-#: Each is wide enough for any aircraft or launch vehicle: 0.1 kg (a model) to 1e8 kg; speeds to
-#: 10 km/s (orbital 7.8 km/s); heights from -1 km (below sea level) to 1000 km; gravity of the
-#: solar system's bodies (Moon 1.62, Jupiter 24.8 m/s^2); angle of attack within +-60 deg
-#: (post-stall manoeuvres reach 60-70 deg, where no linear model of this format holds).
-RANGES = {
-    "mass_kg": (0.1, 1e8),
-    "V_mps": (0.1, 1e4),
-    "h_m": (-1e3, 1e6),
-    "alpha_deg": (-60.0, 60.0),
-    "gamma_deg": (-90.0, 90.0),
-    "theta_deg": (-90.0, 90.0),
-    "time_s": (0.0, 1e6),
-    "density_kgpm3": (1e-12, 10.0),
-    "dynamic_pressure_Pa": (1e-3, 1e7),
-    "thrust_N": (0.0, 1e9),
-    "dthrust_dV_N_per_mps": (-1e7, 1e7),
-    "CL": (-10.0, 10.0),
-    "CD": (1e-5, 10.0),
-    "Cm": (-10.0, 10.0),
-    "gravity_mps2": (0.1, 100.0),
-    "planet_radius_m": (1e5, 1e8),
-    "reference_area_m2": (1e-4, 1e8),
-    "length_m": (1e-2, 1e4),
-}
-
-#: Usual ranges, inside :data:`RANGES`: a value outside is analysed as given, with one warning
-#: naming the key (:class:`~spaceplane.errors.UnusualValueWarning`). They hold the embedded vehicles
-#: and the aircraft and launch vehicles of the literature: an angle of attack beyond 30 deg is
-#: post-stall; a mass below 10 kg a model; heights above 200 km and speeds above 8 km/s are orbital;
-#: a gravity below 1 m/s^2 is smaller than the Moon's; a drag coefficient above 2 is a flat plate's.
-USUAL = {
-    "mass_kg": (10.0, 1e7),
-    "V_mps": (1.0, 8000.0),
-    "h_m": (-500.0, 2e5),
-    "alpha_deg": (-30.0, 30.0),
-    "density_kgpm3": (1e-10, 2.0),
-    "dynamic_pressure_Pa": (1.0, 2e5),
-    "CL": (-3.0, 3.0),
-    "CD": (1e-3, 2.0),
-    "gravity_mps2": (1.0, 30.0),
-    "reference_area_m2": (0.01, 1e4),
-}
-
-
-def _range(key) -> dict:
-    lo, hi = RANGES[key]
-    out: dict[str, object] = {"minimum": lo, "maximum": hi}
-    if key in USUAL:
-        out["usual"] = USUAL[key]
-    return out
-
-
-#: Columns of ``[reference_conditions]`` (Table A.1 and the conditions of other vehicles), with checks.
-REFERENCE_COLUMNS = {
-    "time_s": _range("time_s"),
-    "mass_kg": {"positive": True, **_range("mass_kg")},
-    "Ixx_kgm2": {"positive": True},
-    "Iyy_kgm2": {"positive": True},
-    "Izz_kgm2": {"positive": True},
-    "alpha_deg": _range("alpha_deg"),
-    "gamma_deg": _range("gamma_deg"),
-    "V_mps": {"positive": True, **_range("V_mps")},
-    "h_m": _range("h_m"),
-    "thrust_N": {"nonnegative": True, **_range("thrust_N")},
-    "CL": _range("CL"),
-    "CD": {"positive": True, **_range("CD")},
-    # Optional: products of inertia, density instead of altitude, thrust slope, Cm.
-    "Ixy_kgm2": {},
-    "Ixz_kgm2": {},
-    "Iyz_kgm2": {},
-    "density_kgpm3": {"positive": True, **_range("density_kgpm3")},
-    "dthrust_dV_N_per_mps": _range("dthrust_dV_N_per_mps"),
-    "Cm": _range("Cm"),
-    "dynamic_pressure_Pa": {"positive": True, **_range("dynamic_pressure_Pa")},
-    "theta_deg": _range("theta_deg"),
-}
-#: Checks of every stability derivative: nondimensional derivatives of real vehicles are of order
-#: 0.001-10 (Cm_q of the NAL Spaceplane: -4.4 at Mach 1.5); 1000 leaves room for any convention, while
-#: a value like 1e301 would give eigenvalues of 7e301.
-DERIVATIVE_CHECKS = {"minimum": -1e3, "maximum": 1e3}
-#: Physical bounds of the geometry and mass: no flying vehicle is longer than 10 km or heavier than
-#: 1e8 kg (an A380 is 73 m and 5.8e5 kg); a span of 3e7 m made the design's matrices singular.
-MAX_LENGTH_M = 1e4
-MAX_MASS_KG = 1e8
+#: Columns of ``[reference_conditions]`` (Table A.1 and the conditions of other vehicles), with
+#: their checks (from the schema).
+REFERENCE_COLUMNS = {k.name: k.checks() for k in table_spec("reference_conditions").columns}
+#: Checks of every stability derivative (from the schema).
+DERIVATIVE_CHECKS = {"minimum": -DERIVATIVE_LIMIT, "maximum": DERIVATIVE_LIMIT}
 #: Columns a ``[reference_conditions]`` table must have (``CL`` and ``thrust_N`` unless ``trim = true``).
-REFERENCE_REQUIRED = ("V_mps", "alpha_deg", "CD")
-AXES = ("body", "stability")
+REFERENCE_REQUIRED = tuple(k.name for k in table_spec("reference_conditions").columns if k.required)
+
+
+def _get(t: Table, key: Key, n: int | None = None, *, name: str | None = None, default: Any = _SCHEMA_DEFAULT):
+    """The value of ``key`` in ``t``, read with the schema's type, presence, default and checks.
+
+    ``n`` is the number of Mach numbers of the table (for a per-Mach column), ``name`` the key's
+    name where the schema's is a pattern (a free-form key), ``default`` a default the schema states
+    in words (a surface's ``source``: the ``[actuators]`` one).
+    """
+    name = key.name if name is None else name
+    args: tuple = ()
+    if not key.required:
+        args = (key.default if default is _SCHEMA_DEFAULT else default,)
+    checks = key.checks(n)
+    if key.type == "string":
+        return t.string(name, *args, choices=key.choices or None)
+    if key.type == "boolean":
+        return t.boolean(name, *args)
+    if key.type == "integer":
+        return t.integer(name, *args, **checks)
+    if key.type == "number":
+        return t.number(name, *args, **checks)
+    if key.type in ("array", "array of rows"):
+        return t.array(name, *args, **checks)
+    if key.type == "table":
+        return t.table(name, optional=not key.required)
+    raise TypeError(f"{key.type!r} keys are read by their table's code")  # the design goals' roots
+
+
+def _finish(t: Table, spec: TableSpec) -> None:
+    """Refuse every key of ``t`` that the schema's table ``spec`` does not have (likely a typo)."""
+    allowed = spec.names
+    holder = spec.placeholder
+    for key in t._data:
+        if key in allowed or spec.free_form is not None:
+            continue
+        if holder is not None:
+            if not holder.choices or key in holder.choices:
+                continue
+            raise t.error(
+                key,
+                f"unknown {holder.noun}{_did_you_mean(key, list(holder.choices))} (have {', '.join(holder.choices)})",
+            )
+        raise t.error(key, f"unknown key{_did_you_mean(key, sorted(allowed))}")
+
+
+def _check_rules(t: Table, spec: TableSpec, present: set[str], values: dict) -> None:
+    """The schema's rules between the keys of ``t`` (:class:`~spaceplane.vehicles.schema.Rule`)."""
+    for rule in spec.rules:
+        key = rule.violation(present, values)
+        if key is not None:
+            raise t.error(key, rule.message)
 
 
 def list_vehicles() -> list[str]:
@@ -257,127 +234,105 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     bad.toml: geometry.span_m: must be positive, got -1
     """
     root = Table(data, file, error=VehicleFileError)
-    version = root.integer("schema_version")
-    if version != SCHEMA_VERSION:
+    top = table_spec("")
+    version = _get(root, top["schema_version"])
+    if version not in top["schema_version"].choices:
         raise root.error("schema_version", f"unsupported version {version}; this program reads {SCHEMA_VERSION}")
 
-    ident = root.table("vehicle")
-    vid = ident.string("id")
-    name = ident.string("name")
-    description = ident.string("description", "")
-    source = ident.string("source", "")
-    ident.finish()
+    ident = _get(root, top["vehicle"])
+    spec = table_spec("vehicle")
+    vid, name, description, source = (_get(ident, spec[k]) for k in ("id", "name", "description", "source"))
+    _finish(ident, spec)
 
-    g = root.table("geometry")
+    g = _get(root, top["geometry"])
+    spec = table_spec("geometry")
     geometry = Geometry(
-        length_m=g.number("length_m", None, positive=True, **_range("length_m")),
-        cg_from_nose_fraction=g.number("cg_from_nose_fraction", None, minimum=0.0, maximum=1.0),
-        span_m=g.number("span_m", positive=True, **_range("length_m")),
-        mean_chord_m=g.number("mean_chord_m", positive=True, **_range("length_m")),
-        reference_area_m2=g.number("reference_area_m2", positive=True, **_range("reference_area_m2")),
-        source=g.string("source", ""),
+        **{k: _get(g, spec[k]) for k in ("length_m", "cg_from_nose_fraction", "span_m", "mean_chord_m")},
+        reference_area_m2=_get(g, spec["reference_area_m2"]),
+        source=_get(g, spec["source"]),
     )
-    g.finish()
+    _finish(g, spec)
 
-    m = root.table("mass")
+    m = _get(root, top["mass"])
+    spec = table_spec("mass")
     mass = MassProperties(
-        takeoff_mass_kg=m.number("takeoff_mass_kg", positive=True, **_range("mass_kg")),
-        Ixx_kgm2=m.number("Ixx_kgm2", positive=True, maximum=MAX_MASS_KG * MAX_LENGTH_M**2),
-        Iyy_kgm2=m.number("Iyy_kgm2", positive=True, maximum=MAX_MASS_KG * MAX_LENGTH_M**2),
-        Izz_kgm2=m.number("Izz_kgm2", positive=True, maximum=MAX_MASS_KG * MAX_LENGTH_M**2),
-        source=m.string("source", ""),
-        Ixy_kgm2=m.number("Ixy_kgm2", 0.0),
-        Ixz_kgm2=m.number("Ixz_kgm2", 0.0),
-        Iyz_kgm2=m.number("Iyz_kgm2", 0.0),
+        **{k: _get(m, spec[k]) for k in ("takeoff_mass_kg", "Ixx_kgm2", "Iyy_kgm2", "Izz_kgm2", "source")},
+        **{k: _get(m, spec[k]) for k in ("Ixy_kgm2", "Ixz_kgm2", "Iyz_kgm2")},
     )
     _check_inertia(m, mass.inertia_tensor(), "Ixz_kgm2" if m.has("Ixz_kgm2") else "Ixx_kgm2")
-    m.finish()
+    _finish(m, spec)
 
-    e = root.table("environment", optional=True)
+    e = _get(root, top["environment"])
     if e is None:
         environment = Environment()
     else:
-        environment = Environment(
-            atmosphere=e.string("atmosphere", "paper", choices=tuple(ATMOSPHERES)),
-            gravity_mps2=e.number("gravity_mps2", 9.80665, positive=True, **_range("gravity_mps2")),
-            planet_radius_m=e.number("planet_radius_m", 6378137.0, positive=True, **_range("planet_radius_m")),
-            source=e.string("source", ""),
-            gravity_components=e.string("gravity_components", "paper", choices=("paper", "exact")),
-        )
-        e.finish()
+        spec = table_spec("environment")
+        environment = Environment(**{k.name: _get(e, k) for k in spec.keys})
+        _finish(e, spec)
 
     # The spaceplane-specific tables are optional (a conventional aircraft has none), but the ascent
     # needs the polar and the engine, and the dynamic-pressure controller gains need the ascent.
-    has_ascent = root.has("ascent")
-    if root.has("q_controller") and not has_ascent:
-        raise root.error(
-            "q_controller", "needs an [ascent] table (the gains belong to the ascent's dynamic-pressure controller)"
-        )
-    for key, what in (("aerodynamics", "the lift/drag polar"), ("propulsion", "the engine model")):
-        if has_ascent and not root.has(key):
-            raise root.error(key, f"missing table (the [ascent] needs {what})")
-    aero = root.table("aerodynamics", optional=True)
+    present = {k.name for k in top.keys if root.has(k.name)}
+    _check_rules(root, top, present, {k.name: k.name in present for k in top.keys})
+    aero = _get(root, top["aerodynamics"])
     polar = _read_polar(aero) if aero is not None else None
-    prop = root.table("propulsion", optional=True)
+    prop = _get(root, top["propulsion"])
     engine = _read_engine(prop) if prop is not None else None
-    at = root.table("ascent", optional=True)
+    at = _get(root, top["ascent"])
     ascent = _read_ascent(at) if at is not None else None
 
     reference_table = None
-    rc = root.table("reference_conditions", optional=True)
+    rc = _get(root, top["reference_conditions"])
     if rc is not None:
         reference_table = _read_reference_conditions(rc, mass)
 
     derivatives = {}
-    dt = root.table("derivatives", optional=True)
+    dt = _get(root, top["derivatives"])
     if dt is not None:
         for config, table in dt.subtables().items():
-            axes = table.string("axes", "body", choices=AXES)
-            meta = {"axes": axes, "CX_u_includes_thrust": table.boolean("CX_u_includes_thrust", False)}
+            spec = table_spec(table.key_path())
+            meta = {"axes": _get(table, spec["axes"])}
+            meta["CX_u_includes_thrust"] = _get(table, spec["CX_u_includes_thrust"])
             if table.has("canard_deg"):
-                meta["canard_deg"] = table.number("canard_deg")
-            derivatives[config] = _read_mach_table(
-                table,
-                f"derivative table '{config}'",
-                dict.fromkeys(DERIVATIVE_NAMES, DERIVATIVE_CHECKS),
-                required=False,
-                meta=meta,
-            )
-        dt.finish()
+                meta["canard_deg"] = _get(table, spec["canard_deg"])
+            derivatives[config] = _read_mach_table(table, spec, f"derivative table '{config}'", meta=meta)
+        _finish(dt, table_spec("derivatives"))
 
     trim = {}
-    tt = root.table("trim", optional=True)
+    tt = _get(root, top["trim"])
     if tt is not None:
         for config, table in tt.subtables().items():
+            spec = table_spec(table.key_path())
             meta = {}
             if table.has("canard_deg"):
-                meta["canard_deg"] = table.number("canard_deg")
-            trim[config] = _read_mach_table(
-                table, f"trim table '{config}'", {"Cm0": {}, "elevator_trim_deg": {}}, required=True, meta=meta
-            )
-        tt.finish()
+                meta["canard_deg"] = _get(table, spec["canard_deg"])
+            trim[config] = _read_mach_table(table, spec, f"trim table '{config}'", meta=meta)
+        _finish(tt, table_spec("trim"))
 
     q_controller = None
-    qc = root.table("q_controller", optional=True)
+    qc = _get(root, top["q_controller"])
     if qc is not None:
-        q_controller = _read_mach_table(qc, "dynamic-pressure controller gains", {"K_deg_per_kPa": {}}, required=True)
+        q_controller = _read_mach_table(qc, table_spec("q_controller"), "dynamic-pressure controller gains")
 
     published = {}
-    pub = root.table("published", optional=True)
+    pub = _get(root, top["published"])
     if pub is not None:
         for key, table in pub.subtables().items():
-            values: dict[str, Any] = {"source": table.string("source", "")}
+            spec = table_spec(table.key_path())
+            values: dict[str, Any] = {"source": _get(table, spec["source"])}
+            free = spec.free_form
+            assert free is not None  # the schema's [published.NAME] takes any key
             for k in list(table._data):
-                if k != "source":
-                    values[k] = table.number(k)
-            table.finish()
+                if k not in spec:
+                    values[k] = _get(table, free, name=k)
+            _finish(table, spec)
             published[key] = values
-        pub.finish()
+        _finish(pub, table_spec("published"))
 
-    actuators = _read_actuators(root.table("actuators", optional=True))
-    design = read_design(root.table("design", optional=True))
+    actuators = _read_actuators(_get(root, top["actuators"]))
+    design = read_design(_get(root, top["design"]))
 
-    root.finish()
+    _finish(root, top)
     return Vehicle(
         id=vid,
         name=name,
@@ -424,46 +379,10 @@ def _check_inertia(t: Table, tensor, key: str) -> None:
 
 def _read_reference_conditions(t: Table, mass: MassProperties) -> MachTable:
     """``[reference_conditions]``: the rows, checked for what the linearisation needs."""
-    meta = {"inertia_axes": t.string("inertia_axes", "body", choices=AXES), "trim": t.boolean("trim", False)}
-    present = {col for col in REFERENCE_COLUMNS if t.has(col)}
-    table = _read_mach_table(t, "reference conditions", REFERENCE_COLUMNS, required=False, meta=meta)
-    if meta["trim"]:
-        for col in ("CL", "thrust_N"):
-            if col in present:
-                raise t.error(col, "not allowed with trim = true (the force balance gives CL and the thrust)")
-    need = list(REFERENCE_REQUIRED) + ([] if meta["trim"] else ["CL", "thrust_N"])
-    for col in need:
-        if col not in present:
-            raise t.error(
-                col,
-                "missing key"
-                + (
-                    ""
-                    if meta["trim"] or col not in ("CL", "thrust_N")
-                    else " (or set trim = true to compute CL and thrust from a force balance)"
-                ),
-            )
-    if "h_m" not in present and "density_kgpm3" not in present and "dynamic_pressure_Pa" not in present:
-        raise t.error(
-            "h_m",
-            "missing key (give the altitude h_m, the density density_kgpm3 or the dynamic "
-            "pressure dynamic_pressure_Pa)",
-        )
-    if "gamma_deg" in present and "theta_deg" in present:
-        raise t.error("theta_deg", "give the flight-path angle gamma_deg or the pitch angle theta_deg, not both")
-    if "density_kgpm3" in present and "dynamic_pressure_Pa" in present:
-        raise t.error("dynamic_pressure_Pa", "give the density or the dynamic pressure, not both")
-    diag = [("Ixx_kgm2", mass.Ixx_kgm2), ("Iyy_kgm2", mass.Iyy_kgm2), ("Izz_kgm2", mass.Izz_kgm2)]
-    have = [c for c, _ in diag if c in present]
-    if have and len(have) < 3:
-        missing = next(c for c, _ in diag if c not in present)
-        raise t.error(missing, "missing key (give all three moments of inertia, or none to use [mass])")
-    if meta["inertia_axes"] == "stability" and not have:
-        raise t.error(
-            "inertia_axes",
-            "is 'stability' but the table has no moments of inertia (Ixx_kgm2, "
-            "Iyy_kgm2, Izz_kgm2); [mass] is in body axes",
-        )
+    spec = table_spec("reference_conditions")
+    meta = {"inertia_axes": _get(t, spec["inertia_axes"]), "trim": _get(t, spec["trim"])}
+    present = {k.name for k in spec.columns if t.has(k.name)}
+    table = _read_mach_table(t, spec, "reference conditions", meta=meta)
 
     cols = table.columns
     n = len(table.mach)
@@ -490,29 +409,23 @@ def _read_actuators(t: Table | None) -> dict:
     out = dict(DEFAULT_ACTUATORS)
     if t is None:
         return out
-    source = t.string("source", "")
+    outer = table_spec("actuators")
+    source = _get(t, outer["source"])
+    _finish(t, outer)  # an unknown surface, before its keys are read
     for name in list(t._data):
         if name == "source":
             continue
-        if name not in SURFACES:
-            raise t.error(
-                name, f"unknown control surface{_did_you_mean(name, list(SURFACES))} (have {', '.join(SURFACES)})"
-            )
         s = t.table(name)
-        d = DEFAULT_ACTUATORS[name]
+        spec = table_spec(s.key_path())
         out[name] = Actuator(
-            time_constant_s=s.number("time_constant_s", d.time_constant_s, nonnegative=True, maximum=10.0),
-            position_limit_deg=s.number("position_limit_deg", d.position_limit_deg, positive=True, maximum=90.0),
-            rate_limit_deg_per_s=s.number("rate_limit_deg_per_s", d.rate_limit_deg_per_s, positive=True),
-            source=s.string("source", source),
+            **{
+                k: _get(s, spec[k], default=spec[k].default_for(name))
+                for k in ("time_constant_s", "position_limit_deg", "rate_limit_deg_per_s")
+            },
+            source=_get(s, spec["source"], default=source),
         )
-        s.finish()
-    t.finish()
+        _finish(s, spec)
     return out
-
-
-#: Step-2 regions a ``[design]`` table may name (a region file is given on the command line).
-DESIGN_REGIONS = ("paper", "mil-l1", "mil-l2", "mil-l3")
 
 
 def read_design(t: Table | None) -> DesignSpec:
@@ -543,26 +456,25 @@ def read_design(t: Table | None) -> DesignSpec:
     """
     if t is None:
         return DesignSpec()
-    level = t.integer("level", None, minimum=1, maximum=3)
-    spec: dict[str, Any] = {
-        "hq_class": t.string("class", None, choices=HQ_CLASSES),
-        "category": t.string("category", None, choices=HQ_CATEGORIES),
-        "level": level,
-        "region": t.string("region", None, choices=DESIGN_REGIONS),
-        "source": t.string("source", ""),
-    }
-    g = t.table("goals", optional=True)
-    t.finish()
+    outer = table_spec("design")
+    spec: dict[str, Any] = {"level": _get(t, outer["level"])}
+    spec.update((field, _get(t, outer[key])) for field, key in (("hq_class", "class"), ("category", "category")))
+    spec.update(region=_get(t, outer["region"]), source=_get(t, outer["source"]))
+    g = _get(t, outer["goals"])
+    _finish(t, outer)
     if g is None:
         return DesignSpec(**spec)
-    spec["goals_source"] = g.string("source", "")
-    mach = g.array("mach", None, positive=True, increasing=True)
+    inner = table_spec("design.goals")
+    spec["goals_source"] = _get(g, inner["source"])
+    mach = _get(g, inner["mach"])
     n = None if mach is None else len(mach)
     goals = {}
-    for mode in GOAL_MODES:
+    modes = [k for k in inner.keys if k.type in ("root", "root pair")]
+    for key in modes:
+        mode = key.name
         if not g.has(mode):
             continue
-        oscillatory = mode in OSCILLATORY_GOALS
+        oscillatory = key.type == "root pair"
         if n is None:
             raw = g.array(mode, length=2) if oscillatory else np.array([g.number(mode)])
             rows = raw[None] if oscillatory else raw[:, None]
@@ -579,44 +491,49 @@ def read_design(t: Table | None) -> DesignSpec:
             if mode == "roll" and not row[0] < 0:
                 raise g.error(where, f"must be negative (a convergent roll mode), got {row[0]:g}")
         goals[mode] = rows[:, 0] + 1j * rows[:, 1] if oscillatory else rows[:, 0].astype(complex)
-    g.finish()
+    _finish(g, inner)
     if not goals:
-        raise g.error(None, f"no goals given; expected some of {', '.join(GOAL_MODES)}")
+        raise g.error(None, f"no goals given; expected some of {', '.join(k.name for k in modes)}")
     return DesignSpec(goal_mach=mach, goals=goals, **spec)
 
 
 def _read_polar(aero: Table) -> Polar:
-    drag_factor = aero.number("drag_factor", 1.0, positive=True)
-    aero.string("source", "")
-    p = aero.table("polar")
-    mach = p.array("mach", positive=True, increasing=True)
-    cd = p.array("CD_alpha_deg_poly", ndim=2, length=len(mach))
-    cl = p.array("CL_alpha_deg_poly", ndim=2, length=len(mach))
-    source = p.string("source", "")
-    p.finish()
-    aero.finish()
+    outer, spec = table_spec("aerodynamics"), table_spec("aerodynamics.polar")
+    drag_factor = _get(aero, outer["drag_factor"])
+    _get(aero, outer["source"])
+    p = _get(aero, outer["polar"])
+    mach = _get(p, spec["mach"])
+    cd = _get(p, spec["CD_alpha_deg_poly"], len(mach))
+    cl = _get(p, spec["CL_alpha_deg_poly"], len(mach))
+    source = _get(p, spec["source"])
+    _finish(p, spec)
+    _finish(aero, outer)
     return Polar(mach=mach, cd_poly=cd, cl_poly=cl, drag_factor=drag_factor, source=source)
 
 
 def _read_engine(prop: Table) -> SeparableRationalEngine:
-    prop.string("model", choices=("separable-rational",))
-    source = prop.string("source", "")
+    outer = table_spec("propulsion")
+    _get(prop, outer["model"])
+    source = _get(prop, outer["source"])
 
-    def factor(t: Table, stem: str) -> RationalFactor:
-        num = t.array(f"{stem}_numerator")
-        den_a = t.array(f"{stem}_denominator", None)
+    def factor(t: Table, spec: TableSpec, stem: str) -> RationalFactor:
+        num = _get(t, spec[f"{stem}_numerator"])
+        den_a = _get(t, spec[f"{stem}_denominator"])
         den = (1.0,) if den_a is None else tuple(den_a)
         if not any(den):
             raise t.error(f"{stem}_denominator", "must not be all zeros")
         return RationalFactor(tuple(num), den)
 
-    t = prop.table("thrust_max")
-    thrust = (t.number("scale_N", positive=True), factor(t, "altitude_km"), factor(t, "mach"))
-    t.finish()
-    i = prop.table("specific_impulse")
-    isp = (i.number("scale_s", positive=True), factor(i, "altitude_km"), factor(i, "mach"))
-    i.finish()
-    prop.finish()
+    def scaled(key: str, scale: str) -> tuple:
+        t = _get(prop, outer[key])
+        spec = table_spec(t.key_path())
+        out = (_get(t, spec[scale]), factor(t, spec, "altitude_km"), factor(t, spec, "mach"))
+        _finish(t, spec)
+        return out
+
+    thrust = scaled("thrust_max", "scale_N")
+    isp = scaled("specific_impulse", "scale_s")
+    _finish(prop, outer)
     return SeparableRationalEngine(
         thrust_scale=thrust[0],
         thrust_altitude=thrust[1],
@@ -628,41 +545,36 @@ def _read_engine(prop: Table) -> SeparableRationalEngine:
     )
 
 
-#: Lowest constant dynamic pressure of an ascent [Pa]: winged ascents fly 20-100 kPa (the paper's 50 kPa);
-#: a value below 1 kPa is almost always kPa written where Pa is meant.
-MIN_ASCENT_Q_PA = 1000.0
-
-
 def _read_ascent(a: Table) -> AscentSpec:
-    spec = AscentSpec(
-        dynamic_pressure_Pa=a.number("dynamic_pressure_Pa", positive=True, maximum=RANGES["dynamic_pressure_Pa"][1]),
-        initial_mach=a.number("initial_mach", positive=True),
-        initial_flight_path_angle_deg=a.number("initial_flight_path_angle_deg", minimum=-90.0, maximum=90.0),
-        initial_mass_kg=a.number("initial_mass_kg", positive=True, **_range("mass_kg")),
-        final_mach=a.number("final_mach", positive=True),
-        thrust_ramp_s=a.number("thrust_ramp_s", 0.0, nonnegative=True),
-        reference_mach=tuple(a.array("reference_mach", (), positive=True, increasing=True)),
-        source=a.string("source", ""),
-    )
-    if spec.dynamic_pressure_Pa < MIN_ASCENT_Q_PA:
+    spec = table_spec("ascent")
+    values = {k.name: _get(a, k) for k in spec.keys}
+    values["reference_mach"] = tuple(values["reference_mach"])
+    ascent = AscentSpec(**values)
+    if ascent.dynamic_pressure_Pa < MIN_ASCENT_Q_PA:
         raise a.error(
             "dynamic_pressure_Pa",
-            f"{spec.dynamic_pressure_Pa:g} Pa is too low to climb on wings (below "
+            f"{ascent.dynamic_pressure_Pa:g} Pa is too low to climb on wings (below "
             f"{MIN_ASCENT_Q_PA:g} Pa); the key is in pascals, not kPa: "
-            f"{spec.dynamic_pressure_Pa:g} kPa is {spec.dynamic_pressure_Pa * 1e3:g}",
+            f"{ascent.dynamic_pressure_Pa:g} kPa is {ascent.dynamic_pressure_Pa * 1e3:g}",
         )
-    if spec.final_mach <= spec.initial_mach:
-        raise a.error("final_mach", f"must exceed initial_mach ({spec.initial_mach:g}), got {spec.final_mach:g}")
-    a.finish()
-    return spec
+    if ascent.final_mach <= ascent.initial_mach:
+        raise a.error("final_mach", f"must exceed initial_mach ({ascent.initial_mach:g}), got {ascent.final_mach:g}")
+    _finish(a, spec)
+    return ascent
 
 
-def _read_mach_table(t: Table, what: str, columns: dict, *, required: bool, meta=None) -> MachTable:
-    mach = t.array("mach", positive=True, increasing=True)
-    source = t.string("source", "")
+def _read_mach_table(t: Table, spec: TableSpec, what: str, *, meta=None) -> MachTable:
+    """A table of columns against ``mach``: the columns given, then the schema's presence rules."""
+    meta = meta or {}
+    mach = _get(t, spec["mach"])
+    source = _get(t, spec["source"])
     values = {}
-    for col, checks in columns.items():
-        if required or t.has(col):
-            values[col] = t.array(col, length=len(mach), **checks)
-    t.finish(extra_allowed=tuple(meta or ()))
-    return MachTable(mach=mach, columns=values, source=source, name=what, meta=meta or {})
+    for key in spec.columns:
+        if t.has(key.name):
+            values[key.name] = _get(t, key, len(mach))
+    for key in spec.columns:
+        if key.required and key.name not in values:
+            _get(t, key, len(mach))  # the error: missing key (naming a near miss)
+    _check_rules(t, spec, set(values), meta)
+    _finish(t, spec)
+    return MachTable(mach=mach, columns=values, source=source, name=what, meta=meta)
