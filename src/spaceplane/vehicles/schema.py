@@ -1227,7 +1227,7 @@ def markdown_tables(level: int = 3) -> str:
     >>> text = markdown_tables()
     >>> print(text.splitlines()[0])
     ### The top level
-    >>> "| `span_m` | number | m | required | > 0, 0.01 – 1e4 | wing span b |" in text
+    >>> "| `span_m` | number | m | required | 0.01 – 1e4 | wing span b |" in text
     True
     """
     out = []
