@@ -27,6 +27,8 @@ if os.environ.get("SPACEPLANE_DOCS_INSTALLED") != "1":
 
 import spaceplane  # noqa: E402
 
+sys.path.insert(0, str(HERE / "_ext"))  # the project's own extensions (vehicle_schema)
+
 project = "spaceplane"
 author = "spaceplane developers"
 copyright = "2026, the spaceplane developers"
@@ -41,6 +43,7 @@ extensions = [
     "numpydoc",
     "sphinx_click",
     "sphinx_gallery.gen_gallery",
+    "vehicle_schema",  # the vehicle file format page's tables, from spaceplane.vehicles.schema
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}

@@ -5,15 +5,12 @@ import re
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import pytest
 
 from spaceplane.errors import UnusualValueWarning
 from spaceplane.vehicles import list_vehicles, load_vehicle
 from spaceplane.vehicles.loader import RANGES, USUAL, resolve_vehicle_path
-
-PAGE = Path(__file__).resolve().parents[2] / "docs" / "vehicle-format.md"
 
 
 def _copy(tmp_path, old, new):
@@ -80,7 +77,9 @@ def _numbers(cell):
 
 
 def test_the_format_page_lists_the_usual_ranges():
-    section = PAGE.read_text(encoding="utf-8").split("## Plausible ranges and limits", 1)[1].split("\n## ", 1)[0]
+    from tests.unit.test_vehicle_format_doc import expanded_page  # the page as the docs build writes it
+
+    section = expanded_page().split("## Plausible ranges and limits", 1)[1].split("\n## ", 1)[0]
     seen = set()
     for row in section.splitlines():
         if not row.startswith("| `"):

@@ -7,6 +7,7 @@ from spaceplane.errors import SpaceplaneError
 from spaceplane.io.atomic import write_text_atomic
 from spaceplane.vehicles import list_vehicles, load_vehicle
 from spaceplane.vehicles.loader import EMBEDDED, resolve_vehicle_path
+from spaceplane.vehicles.schema import SCHEMA_VERSION, markdown_ranges, markdown_tables, schema_dict
 
 __all__ = ["command"]
 
@@ -21,14 +22,30 @@ __all__ = ["command"]
     help="Write the embedded vehicle NAME's TOML file to FILE (the first argument; standard output "
     "without one or with '-'), as a starting point for a vehicle of your own.",
 )
+@click.option(
+    "--schema",
+    "show_schema",
+    is_flag=True,
+    help="Print the vehicle file format instead: every table and key with its type, unit, default, range "
+    "and meaning, and the plausible ranges (Markdown; with --json as data).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
-def command(files, export, as_json):
+def command(files, export, show_schema, as_json):
     """List the embedded vehicles; with FILES, load and validate each vehicle file.
 
     A malformed file gets one line naming the file, the key path and the problem (exit status 2).
     ``spaceplane vehicles --export NAME [FILE]`` writes an embedded vehicle's file (never overwriting
-    an existing FILE).
+    an existing FILE); ``spaceplane vehicles --schema`` prints the file format.
     """
+    if show_schema:
+        if files or export is not None:
+            raise click.UsageError("--schema takes no FILES and no --export")
+        if as_json:
+            echo_envelope(None, {"schema": schema_dict()})
+        else:
+            title = f"# Vehicle file format (schema version {SCHEMA_VERSION})"
+            click.echo(f"{title}\n\n{markdown_tables(level=2)}\n## Plausible ranges\n\n{markdown_ranges()}", nl=False)
+        return
     if export is not None:
         _export(export, files)
         return

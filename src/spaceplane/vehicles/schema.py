@@ -583,23 +583,25 @@ def _column(name: str, description: str, **kw) -> Key:
     return Key(name, "array", description, per_mach=True, **kw)
 
 
-_RATE = {"q": "q c/2V", "p": "p b/2V", "r": "r b/2V", "alphadot": "α̇ c/2V"}
-_PER = {
-    "alpha": "α [1/rad]",
-    "beta": "β [1/rad]",
-    "de": "elevator δe [1/rad]",
-    "da": "aileron δa [1/rad]",
-    "dr": "rudder δr [1/rad]",
-    "u": "ΔV/V0 (aerodynamic part, below)",
+_PER = {  # what a derivative is taken with respect to, by its name's suffix
+    "alpha": "α, per radian",
+    "beta": "β, per radian",
+    "q": "(q c/2V)",
+    "p": "(p b/2V)",
+    "r": "(r b/2V)",
+    "alphadot": "(α̇ c/2V)",
+    "de": "δe (elevator), per radian",
+    "da": "δa (aileron), per radian",
+    "dr": "δr (rudder), per radian",
+    "u": "(ΔV/V0), the aerodynamic part (below)",
 }
 
 
 def _derivative(name: str) -> Key:
     coefficient, variable = name.split("_", 1)
-    per = f"the rate {_RATE[variable]}" if variable in _RATE else _PER[variable]
     return _column(
         name,
-        f"∂{coefficient}/∂ of {per}",
+        f"∂{coefficient}/∂{_PER[variable]}",
         minimum=-DERIVATIVE_LIMIT,
         maximum=DERIVATIVE_LIMIT,
         default_text="0",
@@ -1094,14 +1096,14 @@ SCHEMA: tuple[TableSpec, ...] = (
             Key(
                 "level",
                 "integer",
-                "the MIL-F-8785C level asked for (default step-2 region mil-l<level>)",
+                "the MIL-F-8785C level asked for (default step-2 region `mil-l<level>`)",
                 minimum=1,
                 maximum=3,
                 default_text="1",
             ),
-            Key("class", "string", "MIL-F-8785C aircraft class", choices=HQ_CLASSES, default_text="III"),
-            Key("category", "string", "flight-phase category", choices=HQ_CATEGORIES, default_text="B"),
-            Key("region", "string", "step-2 region", choices=DESIGN_REGIONS, default_text="mil-l<level>"),
+            Key("class", "string", "MIL-F-8785C aircraft class", choices=HQ_CLASSES, default_text='`"III"`'),
+            Key("category", "string", "flight-phase category", choices=HQ_CATEGORIES, default_text='`"B"`'),
+            Key("region", "string", "step-2 region", choices=DESIGN_REGIONS, default_text="`mil-l<level>`"),
             _source(),
             Key("goals", "table", "step-1 goals"),
         ),
