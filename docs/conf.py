@@ -43,7 +43,7 @@ extensions = [
     "numpydoc",
     "sphinx_click",
     "sphinx_gallery.gen_gallery",
-    "vehicle_schema",  # the vehicle file format page's tables, from spaceplane.vehicles.schema
+    "vehicle_schema",  # the vehicle file format page's tables, written from the vehicle schema
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}

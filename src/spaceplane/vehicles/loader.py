@@ -1,4 +1,4 @@
-"""Load and validate vehicle files (TOML, schema version 1; see docs/vehicle-format.md)."""
+"""Load and validate vehicle files (TOML, schema version 1) with the checks the vehicle schema states for each key."""
 
 from __future__ import annotations
 

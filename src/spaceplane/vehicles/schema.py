@@ -5,7 +5,7 @@ array shape, unknown keys and the rules that tie keys together) and that the doc
 format page is generated from. A key is a :class:`Key`, a table a :class:`TableSpec`; :data:`SCHEMA`
 lists the tables in the order of the page. A table name in capitals in a path (``CONFIG`` in
 ``derivatives.CONFIG``) stands for any name the file chooses (or one of a fixed set,
-:attr:`Key.choices` of the placeholder key).
+the ``choices`` of the placeholder key).
 """
 
 from __future__ import annotations
@@ -166,7 +166,7 @@ class Key:
         Unit of the value; by default from the name's suffix (``_kgm2``: kg m²), none for a
         non-dimensional key.
     required : bool
-        Whether the file must give it (a table's :attr:`TableSpec.rules` may require it conditionally).
+        Whether the file must give it (a table's ``rules`` may require it conditionally).
     default : object
         The value taken when the key is absent (None: absent, the quantity is not given); a mapping
         gives one default per name of the enclosing placeholder table (the actuators' surfaces).
@@ -242,7 +242,13 @@ class Key:
 
     @property
     def placeholder(self) -> bool:
-        """Whether the key stands for sub-tables the file names (``CONFIG``, ``SURFACE``)."""
+        """Whether the key stands for sub-tables the file names (``CONFIG``, ``SURFACE``).
+
+        Examples
+        --------
+        >>> table_spec("derivatives")["CONFIG"].placeholder, table_spec("")["derivatives"].placeholder
+        (True, False)
+        """
         return self.type == "table" and self.name.isupper()
 
     def checks(self, n: int | None = None) -> dict:
@@ -447,6 +453,11 @@ class Rule:
         values : Mapping
             Values of the keys conditions name (``trim``, ``inertia_axes``; for the root: whether
             each table is present).
+
+        Examples
+        --------
+        >>> table_spec("").rules[0].applies({"ascent": False})        # [q_controller] needs [ascent]
+        True
         """
         return self.when is None or values.get(self.when[0]) == self.when[1]
 
@@ -459,6 +470,10 @@ class Rule:
             Keys the table gives.
         values : Mapping
             As for :meth:`applies`.
+
+        Returns
+        -------
+        str or None
 
         Examples
         --------
@@ -532,22 +547,46 @@ class TableSpec:
 
     @property
     def names(self) -> tuple[str, ...]:
-        """The keys a file may write literally (placeholders excluded)."""
+        """The keys a file may write literally (placeholders excluded).
+
+        Examples
+        --------
+        >>> table_spec("actuators").names
+        ('source',)
+        """
         return tuple(k.name for k in self.keys if not k.placeholder)
 
     @property
     def placeholder(self) -> Key | None:
-        """The key standing for sub-tables the file names, if the table has one."""
+        """The key standing for sub-tables the file names, if the table has one.
+
+        Examples
+        --------
+        >>> table_spec("actuators").placeholder.choices, table_spec("mass").placeholder is None
+        (('elevator', 'aileron', 'rudder'), True)
+        """
         return next((k for k in self.keys if k.placeholder), None)
 
     @property
     def columns(self) -> tuple[Key, ...]:
-        """The keys with one value per Mach number (a Mach table's columns)."""
+        """The keys with one value per Mach number (a Mach table's columns).
+
+        Examples
+        --------
+        >>> [k.name for k in table_spec("trim.clean").columns]
+        ['Cm0', 'elevator_trim_deg']
+        """
         return tuple(k for k in self.keys if k.per_mach)
 
     @property
     def title(self) -> str:
-        """The table as a file writes its header (``[derivatives.CONFIG]``; ``(top level)``)."""
+        """The table as a file writes its header (``[derivatives.CONFIG]``; ``(top level)``).
+
+        Examples
+        --------
+        >>> table_spec("derivatives.clean").title
+        '[derivatives.CONFIG]'
+        """
         return f"[{self.path}]" if self.path else "(top level)"
 
     def as_dict(self) -> dict:
