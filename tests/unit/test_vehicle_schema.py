@@ -86,3 +86,20 @@ def test_cli_prints_the_schema():
     assert all(f"## `{spec.title}`" in text for spec in SCHEMA[1:]) and "## Plausible ranges" in text
     bad = _cli("--schema", "navion")
     assert bad.returncode == 2 and len(bad.stderr.splitlines()) == 1, bad.stderr
+
+
+def test_a_sub_table_named_like_a_path_is_read_by_its_placeholders_schema():
+    import tomllib
+
+    from spaceplane.errors import VehicleFileError
+    from spaceplane.vehicles import resolve_vehicle_path, vehicle_from_dict
+
+    data = tomllib.loads(resolve_vehicle_path("navion").read_text(encoding="utf-8"))
+    clean = next(iter(data["derivatives"].values()))
+    data["derivatives"] = {"mach.5": clean}  # a quoted name with a dot: [derivatives."mach.5"]
+    data["published"] = {"x.y": {"h_m": 1.0}}
+    v = vehicle_from_dict(data, file="n.toml")
+    assert list(v.derivatives) == ["mach.5"] and v.published["x.y"] == {"source": "", "h_m": 1.0}
+    data["derivatives"]["mach.5"] = {**clean, "Cm_qq": [1.0]}
+    with pytest.raises(VehicleFileError, match=r"^n\.toml: derivatives\.mach\.5\.Cm_qq: unknown key \(did you mean"):
+        vehicle_from_dict(data, file="n.toml")

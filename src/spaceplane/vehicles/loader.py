@@ -289,8 +289,8 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     derivatives = {}
     dt = _get(root, top["derivatives"])
     if dt is not None:
+        spec = table_spec("derivatives.CONFIG")  # each sub-table, whatever the file names it
         for config, table in dt.subtables().items():
-            spec = table_spec(table.key_path())
             meta = {"axes": _get(table, spec["axes"])}
             meta["CX_u_includes_thrust"] = _get(table, spec["CX_u_includes_thrust"])
             if table.has("canard_deg"):
@@ -301,8 +301,8 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     trim = {}
     tt = _get(root, top["trim"])
     if tt is not None:
+        spec = table_spec("trim.CONFIG")
         for config, table in tt.subtables().items():
-            spec = table_spec(table.key_path())
             meta = {}
             if table.has("canard_deg"):
                 meta["canard_deg"] = _get(table, spec["canard_deg"])
@@ -317,8 +317,8 @@ def vehicle_from_dict(data: dict, *, file: str = "<vehicle>", path=None, sha256:
     published = {}
     pub = _get(root, top["published"])
     if pub is not None:
+        spec = table_spec("published.NAME")
         for key, table in pub.subtables().items():
-            spec = table_spec(table.key_path())
             values: dict[str, Any] = {"source": _get(table, spec["source"])}
             free = spec.free_form
             assert free is not None  # the schema's [published.NAME] takes any key
@@ -416,7 +416,7 @@ def _read_actuators(t: Table | None) -> dict:
         if name == "source":
             continue
         s = t.table(name)
-        spec = table_spec(s.key_path())
+        spec = table_spec("actuators.SURFACE")
         out[name] = Actuator(
             **{
                 k: _get(s, spec[k], default=spec[k].default_for(name))
@@ -526,7 +526,7 @@ def _read_engine(prop: Table) -> SeparableRationalEngine:
 
     def scaled(key: str, scale: str) -> tuple:
         t = _get(prop, outer[key])
-        spec = table_spec(t.key_path())
+        spec = table_spec(f"propulsion.{key}")
         out = (_get(t, spec[scale]), factor(t, spec, "altitude_km"), factor(t, spec, "mach"))
         _finish(t, spec)
         return out
