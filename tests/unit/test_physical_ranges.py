@@ -5,7 +5,6 @@ import math
 import re
 import tomllib
 from importlib import resources
-from pathlib import Path
 
 import pytest
 
@@ -58,7 +57,9 @@ def test_every_embedded_vehicle_is_inside_the_ranges(vid):
 
 
 def test_the_ranges_are_documented():
-    doc = (Path(__file__).parents[2] / "docs" / "vehicle-format.md").read_text(encoding="utf-8")
+    from tests.unit.test_vehicle_format_doc import expanded_page  # the page as the docs build writes it
+
+    doc = expanded_page()
     for key in RANGES:
         assert f"`{key}`" in doc, key
 
