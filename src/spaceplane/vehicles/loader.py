@@ -105,7 +105,12 @@ def _get(t: Table, key: Key, n: int | None = None, *, name: str | None = None, d
         return t.array(name, *args, **checks)
     if key.type == "table":
         return t.table(name, optional=not key.required)
-    raise TypeError(f"{key.type!r} keys are read by their table's code")  # the design goals' roots
+    # the design goals' roots: one root (or [Re, Im]), or with n Mach numbers one per Mach number
+    if key.type == "root pair":
+        return t.array(name, *args, length=2) if n is None else t.array(name, *args, ndim=2, length=n, row_length=2)
+    if key.type == "root":
+        return t.number(name, *args) if n is None else t.array(name, *args, length=n)
+    raise TypeError(f"{key.type!r}: no reader for this key type")
 
 
 def _finish(t: Table, spec: TableSpec) -> None:
@@ -475,11 +480,8 @@ def read_design(t: Table | None) -> DesignSpec:
         if not g.has(mode):
             continue
         oscillatory = key.type == "root pair"
-        if n is None:
-            raw = g.array(mode, length=2) if oscillatory else np.array([g.number(mode)])
-            rows = raw[None] if oscillatory else raw[:, None]
-        else:
-            rows = g.array(mode, ndim=2, length=n, row_length=2) if oscillatory else g.array(mode, length=n)[:, None]
+        raw = np.atleast_1d(_get(g, key, n))
+        rows = (raw[None] if n is None else raw) if oscillatory else raw[:, None]
         for i, row in enumerate(rows):
             where = mode if n is None else f"{mode}[{i}]"
             if oscillatory and not (row[0] < 0 and row[1] >= 0):
