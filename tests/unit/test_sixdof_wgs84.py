@@ -242,6 +242,33 @@ def test_launch_site_comparison(vehicle, spherical):
     assert 29.0 < tane["median_latitude_deg"] < 30.4
 
 
+def test_site_verdicts_decide_section_7_from_each_site_with_the_campaign_criteria(vehicle, spherical):
+    """From the non-rotating Earth the site's answer is the campaign's own (same seeds, same criteria);
+    every site flies its cases with the seeds and run count asked for."""
+    from spaceplane.simulation.launch_sites import site_verdicts
+    from spaceplane.simulation.yaw_axis import campaign_statistics, high_mach, yaw_verdict
+
+    cases = (("step1", "severe"),)
+    out = site_verdicts(
+        vehicle,
+        runs=3,
+        seed=5,
+        cases=cases,
+        schedules={"step1": spherical.schedule},
+        sites={"still": None, "equator": (0.0, 0.0, 90.0)},
+    )
+    setup = prepare_sixdof(vehicle, gains="step1", turbulence="dryden", severity="severe", schedule=spherical.schedule)
+    stats = campaign_statistics({cases[0]: setup}, 3, 5)
+    direct = yaw_verdict(stats, high_mach(stats))
+    for key in ("sufficient", "reasons", "caveats", "rudder", "aileron", "p_lost", "mach_high"):
+        assert out["still"][key] == direct[key], key
+    assert [v["runs"] for v in out.values()] == [3, 3]
+    assert out["equator"]["cases"] == [["step1", "severe"]]
+    assert 0.0 <= out["equator"]["p_lost"] <= 1.0
+    # the rotating Earth's flown Mach range is the same ascent's: the same high-Mach edge within 5 %
+    assert out["equator"]["mach_high"] == pytest.approx(out["still"]["mach_high"], rel=0.05)
+
+
 def test_campaign_file_launch_site(tmp_path):
     from spaceplane.simulation.campaign import load_campaign
 

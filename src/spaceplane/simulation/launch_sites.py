@@ -2,7 +2,9 @@
 
 :func:`compare_launch_sites` flies the same seeds from each site of :data:`LAUNCH_SITES` (heading east)
 and over the non-rotating spherical Earth, with one gain schedule, and gives per site the Mach-12
-time, the inertial speed there and the largest surface demands.
+time, the inertial speed there and the largest surface demands; :func:`site_verdicts` decides the
+paper's §7 question (is the yaw-axis control sufficient at high Mach?) from each site with the
+criteria of :func:`spaceplane.simulation.yaw_axis.yaw_verdict`.
 """
 
 from __future__ import annotations
@@ -12,8 +14,9 @@ import numpy as np
 from spaceplane.kernels import closedloop as ck
 from spaceplane.simulation.seeds import run_seed
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof, run_batch_sixdof
+from spaceplane.simulation.yaw_axis import campaign_statistics, high_mach, yaw_verdict
 
-__all__ = ["LAUNCH_SITES", "compare_launch_sites"]
+__all__ = ["LAUNCH_SITES", "VERDICT_CASES", "compare_launch_sites", "site_verdicts"]
 
 #: name -> (geodetic latitude, longitude, azimuth) [deg]; None: the non-rotating spherical Earth.
 LAUNCH_SITES = {
@@ -21,6 +24,16 @@ LAUNCH_SITES = {
     "equator, heading east": (0.0, 0.0, 90.0),
     "Tanegashima (30.4° N, 131.0° E), heading east": (30.4, 131.0, 90.0),
 }
+#: The cases that decide §7 from a launch site: both designs in severe turbulence, the one intensity of
+#: MIL-F-8785C that is not zero at the high-Mach altitudes (light: zero above 13.7 km, moderate 19.8 km).
+VERDICT_CASES = (("step1", "severe"), ("step2", "severe"))
+
+
+def _site_options(site) -> dict:
+    """prepare_sixdof's planet options of a :data:`LAUNCH_SITES` entry."""
+    if site is None:
+        return {"earth": "spherical"}
+    return {"earth": "wgs84", "launch_latitude_deg": site[0], "launch_longitude_deg": site[1], "azimuth_deg": site[2]}
 
 
 def compare_launch_sites(
@@ -64,18 +77,14 @@ def compare_launch_sites(
     seeds = run_seed(seed, np.arange(runs))
     out = {}
     for name, site in sites.items():
-        kw = (
-            {"earth": "spherical"}
-            if site is None
-            else {
-                "earth": "wgs84",
-                "launch_latitude_deg": site[0],
-                "launch_longitude_deg": site[1],
-                "azimuth_deg": site[2],
-            }
-        )
         setup = prepare_sixdof(
-            vehicle, gains=gains, turbulence=turbulence, severity=severity, schedule=schedule, reference=reference, **kw
+            vehicle,
+            gains=gains,
+            turbulence=turbulence,
+            severity=severity,
+            schedule=schedule,
+            reference=reference,
+            **_site_options(site),
         )
         schedule = setup.schedule
         summary, _, _, _ = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False)
@@ -101,4 +110,81 @@ def compare_launch_sites(
             lat, lon = float(np.median([p[0] for p in pts])), float(np.median([p[1] for p in pts]))
         row["median_latitude_deg"], row["median_longitude_deg"] = lat, lon
         out[name] = row
+    return out
+
+
+def site_verdicts(
+    vehicle,
+    *,
+    runs: int = 20,
+    seed: int = 0,
+    cases=VERDICT_CASES,
+    turbulence: str = "dryden",
+    schedules=None,
+    reference="auto",
+    sites=None,
+) -> dict:
+    """§7's answer from each launch site: :func:`~spaceplane.simulation.yaw_axis.yaw_verdict` of the
+    ``cases`` flown there.
+
+    Each site flies every case with the seeds ``seed .. seed + runs - 1`` of
+    :func:`~spaceplane.simulation.yaw_axis.campaign_statistics` (the same gust draws at every site);
+    "high Mach" is the upper part of each site's own flown Mach range
+    (:func:`~spaceplane.simulation.yaw_axis.high_mach`).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    runs : int
+        Runs per case and site.
+    seed : int
+        First seed.
+    cases : sequence of (str, str)
+        (gains, severity) pairs; by default :data:`VERDICT_CASES`.
+    turbulence : str
+        As :func:`~spaceplane.simulation.sixdof_ascent.prepare_sixdof`.
+    schedules : dict, optional
+        gains -> GainSchedule, reused instead of new designs (one per gains for every site).
+    reference : FlightConditions or {"auto", "table", "trajectory"}
+    sites : dict, optional
+        Instead of :data:`LAUNCH_SITES`.
+
+    Returns
+    -------
+    dict
+        name -> the site's :func:`~spaceplane.simulation.yaw_axis.yaw_verdict` (``sufficient``,
+        ``reasons``, ``caveats``, the high-Mach peaks per surface, ``p_lost``...), with ``runs`` and
+        ``cases`` added.
+
+    Examples
+    --------
+    Without gusts no run is lost and every run reaches high Mach, over either Earth:
+
+    >>> from spaceplane.simulation.sixdof_ascent import prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> nal = load_vehicle()
+    >>> schedule = prepare_sixdof(nal, gains="step1", turbulence="none").schedule
+    >>> out = site_verdicts(nal, runs=1, cases=(("step1", "light"),), turbulence="none",
+    ...                     schedules={"step1": schedule}, sites={"still": None, "equator": (0.0, 0.0, 90.0)})
+    >>> [(name, v["sufficient"], v["p_lost"]) for name, v in out.items()]
+    [('still', True, 0.0), ('equator', True, 0.0)]
+    """
+    sites = LAUNCH_SITES if sites is None else sites
+    schedules = dict(schedules or {})
+    out = {}
+    for name, site in sites.items():
+        setups = {}
+        for gains, severity in cases:
+            setups[(gains, severity)] = setup = prepare_sixdof(
+                vehicle,
+                gains=gains,
+                turbulence=turbulence,
+                severity=severity,
+                schedule=schedules.get(gains),
+                reference=reference,
+                **_site_options(site),
+            )
+            schedules[gains] = setup.schedule
+        stats = campaign_statistics(setups, runs, seed)
+        out[name] = {**yaw_verdict(stats, high_mach(stats)), "runs": int(runs), "cases": [list(c) for c in cases]}
     return out

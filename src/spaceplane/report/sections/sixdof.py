@@ -17,7 +17,7 @@ from spaceplane.kernels.closedloop import (
 from spaceplane.plots.sixdof import plot_demand_envelopes
 from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
-from spaceplane.simulation.launch_sites import compare_launch_sites
+from spaceplane.simulation.launch_sites import VERDICT_CASES, compare_launch_sites, site_verdicts
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof
 from spaceplane.simulation.yaw_axis import CAUSE_LABELS, campaign_statistics, high_mach, yaw_verdict
 
@@ -31,6 +31,7 @@ __all__ = [
     "build",
     "zero_above_m",
     "answer",
+    "sites_sentence",
     "loss_cells",
 ]
 
@@ -218,13 +219,14 @@ def build(ctx):
         "13.7 km; moderate: above 65 000 ft, 19.8 km), so a case without gusts at the high-Mach altitudes "
         "does not test the rudder there.</p>"
     )
-    html.append(_launch_sites(ctx, schedules["step1"]))
+    sites_html, site_vd = _launch_sites(ctx, schedules)
+    html.append(sites_html)
     ascent = ctx.cache.get("ascent")
     return Section(
         id="sixdof",
         title=TITLE if ctx.has_paper else TITLE_OTHER,
         html="\n".join(html),
-        answer=answer(stats, mh, vd, ascent),
+        answer=answer(stats, mh, vd, ascent, sites=site_vd),
     )
 
 
@@ -240,7 +242,7 @@ def zero_above_m(severity) -> float | None:
     return float(table.altitude_m[nonzero[-1] + 1])
 
 
-def answer(stats, mach_high, vd, ascent=None) -> tuple:
+def answer(stats, mach_high, vd, ascent=None, sites=None) -> tuple:
     """§7's question answered in a few lines from the campaign: the verdict, its scope (gains,
     intensities, the altitudes where the gusts vanish), where runs are lost and why.
 
@@ -254,6 +256,8 @@ def answer(stats, mach_high, vd, ascent=None) -> tuple:
         :func:`spaceplane.simulation.yaw_axis.yaw_verdict`.
     ascent : AscentResult, optional
         The reference ascent (its altitude says where each intensity vanishes along the flight).
+    sites : dict, optional
+        :func:`spaceplane.simulation.launch_sites.site_verdicts`: the answer from each launch site.
     """
     cases = stats["cases"]
     runs = next(iter(cases.values()))["lost"]["of"]
@@ -326,13 +330,43 @@ def answer(stats, mach_high, vd, ascent=None) -> tuple:
             f"<p>Even in light turbulence |Φ| reaches {c['max_phi_deg']:.0f}° ({esc(g)}) and the rudder "
             f"{cr['max_rudder_deg']:.1f}° ({esc(gr)}) somewhere along the ascent (largest over its runs).</p>"
         )
+    if sites:
+        lines.append("<p>" + esc(sites_sentence(sites)) + "</p>")
     return ("§7: is the yaw-axis control sufficient at high Mach numbers?", "".join(lines))
 
 
-def _launch_sites(ctx, schedule) -> str:
-    """The paragraph and table of the ascent from launch sites over the rotating Earth."""
+def sites_sentence(sites) -> str:
+    """One sentence: whether §7's answer is the same from every launch site, and each site's.
+
+    Parameters
+    ----------
+    sites : dict
+        :func:`spaceplane.simulation.launch_sites.site_verdicts`.
+
+    Examples
+    --------
+    >>> v = {"runs": 20, "cases": [["step1", "severe"]], "sufficient": True}
+    >>> sites_sentence({"still": v, "east": dict(v, sufficient=False)})
+    'From the launch sites (step1/severe, 20 runs each): sufficient from still; not sufficient from east.'
+    >>> sites_sentence({"still": v, "east": v})
+    'From every launch site (step1/severe, 20 runs each) the answer is the same: sufficient.'
+    """
+    first = next(iter(sites.values()))
+    scope = ", ".join(f"{g}/{s}" for g, s in first["cases"]) + f", {first['runs']} runs each"
+    words = {name: "sufficient" if v["sufficient"] else "not sufficient" for name, v in sites.items()}
+    if len(set(words.values())) == 1:
+        return f"From every launch site ({scope}) the answer is the same: {next(iter(words.values()))}."
+    return f"From the launch sites ({scope}): " + "; ".join(f"{w} from {n}" for n, w in words.items()) + "."
+
+
+def _launch_sites(ctx, schedules) -> tuple[str, dict]:
+    """The paragraph and table of the ascent from launch sites over the rotating Earth, and §7's
+    answer from each site (:func:`spaceplane.simulation.launch_sites.site_verdicts`)."""
     rows_by_site = compare_launch_sites(
-        ctx.vehicle, runs=LAUNCH_RUNS, seed=ctx.seed, schedule=schedule, reference=ctx.conditions
+        ctx.vehicle, runs=LAUNCH_RUNS, seed=ctx.seed, schedule=schedules["step1"], reference=ctx.conditions
+    )
+    verdicts = site_verdicts(
+        ctx.vehicle, runs=LAUNCH_RUNS, seed=ctx.seed, schedules=schedules, reference=ctx.conditions
     )
     ctx.write_json(
         "data/sixdof_launch_sites.json",
@@ -342,20 +376,43 @@ def _launch_sites(ctx, schedule) -> str:
             "turbulence": "dryden",
             "severity": "light",
             "sites": rows_by_site,
+            "verdict_cases": [list(c) for c in VERDICT_CASES],
+            "verdicts": {
+                name: {
+                    k: v[k]
+                    for k in (
+                        "sufficient",
+                        "reasons",
+                        "caveats",
+                        "mach_high",
+                        "p_lost",
+                        "p_lost_high",
+                        "rudder",
+                        "aileron",
+                    )
+                }
+                for name, v in verdicts.items()
+            },
         },
     )
-    rows = [
-        [
-            esc(name),
-            f"{r['completed']}/{r['runs']}",
-            fmt(r["median_time_s"], 4),
-            fmt(r["median_inertial_speed_mps"], 4),
-            fmt(r["max_elevator_deg"], 3),
-            fmt(r["max_aileron_deg"], 3),
-            fmt(r["max_rudder_deg"], 3),
-        ]
-        for name, r in rows_by_site.items()
-    ]
+    rows = []
+    for name, r in rows_by_site.items():
+        vd = verdicts[name]
+        rows.append(
+            [
+                esc(name),
+                f"{r['completed']}/{r['runs']}",
+                fmt(r["median_time_s"], 4),
+                fmt(r["median_inertial_speed_mps"], 4),
+                fmt(r["max_elevator_deg"], 3),
+                fmt(r["max_aileron_deg"], 3),
+                fmt(r["max_rudder_deg"], 3),
+                "sufficient" if vd["sufficient"] else "not sufficient",
+                fmt(100 * vd["rudder"]["peak_ratio"], 3),
+                fmt(100 * vd["p_lost"], 3),
+            ]
+        )
+    cases = " and ".join(f"{g}/{s}" for g, s in VERDICT_CASES)
     return (
         "<p><b>From a launch site.</b> The same ascent over the rotating WGS-84 Earth with J2 gravity "
         "(`simulate --dof 6 --earth wgs84 --launch-latitude DEG --launch-longitude DEG --azimuth DEG`): the "
@@ -364,8 +421,12 @@ def _launch_sites(ctx, schedule) -> str:
         "acceleration 2ΩV (about 0.5 m/s² at Mach 12) acts on the climb. Step-1 gains, light Dryden "
         f"turbulence, the same {LAUNCH_RUNS} seeds at each site; the time and the inertial speed at the final "
         "Mach number are medians over the runs that reach it, the demands the largest over all runs (elevator "
-        "about its trim). The §7 answer above is that of the non-rotating Earth; it is not re-decided here "
-        "over the rotating one.</p>"
+        f"about its trim). The last three columns decide §7 again from each site, with the criteria above, on "
+        f"the {cases} cases ({LAUNCH_RUNS} runs each, the same seeds at each site; severe is the one "
+        "intensity not zero at the high-Mach altitudes): the answer, the largest rudder command at high Mach "
+        "as a percentage of its limit, and the largest fraction of a case's runs lost anywhere. "
+        + esc(sites_sentence(verdicts))
+        + "</p>"
         + table(
             [
                 "launch",
@@ -375,10 +436,14 @@ def _launch_sites(ctx, schedule) -> str:
                 "max |elevator| [deg]",
                 "max |aileron| [deg]",
                 "max |rudder| [deg]",
+                "§7 answer",
+                "high-Mach rudder [% of limit]",
+                "P(lost) [%]",
             ],
             rows,
             left_columns=1,
-        )
+        ),
+        verdicts,
     )
 
 
