@@ -56,9 +56,25 @@ __all__ = [
 
 DEG = math.pi / 180.0
 
-#: Everything the ascent's right-hand side reads: Q [Pa], S [m^2], g [m/s^2], R [m], the ramp
-#: duration [s] and initial thrust [N] of eq (14), and the polar, engine and atmosphere tables.
 AscentModel = namedtuple("AscentModel", "Q S g R ramp_s T_I polar engine atm")
+AscentModel.__doc__ = """Everything the ascent's right-hand side reads: Q [Pa], S [m^2], g [m/s^2], R [m], the ramp
+duration [s] and initial thrust [N] of eq (14), and the polar, engine and atmosphere tables.
+
+Examples
+--------
+>>> import numpy as np
+>>> from spaceplane.trajectory import ascent_model
+>>> from spaceplane.vehicles import load_vehicle
+>>> v = load_vehicle()
+>>> p = ascent_model(v, atmosphere=v.atmosphere_model(), dynamic_pressure=85e3)
+>>> p.Q, p.S, p.ramp_s, p.T_I                               # Q [Pa], S [m^2], eq (14)'s ramp [s] and T_I [N]
+(85000.0, 532.5, 60.0, 0.0)
+>>> y, out, aux = np.array([800.0, 0.05, 3.0e5, 0.0]), np.empty(4), np.empty(N_AUX)
+>>> status = rates(p, 100.0, y, np.empty(p.polar.cd.shape[1]), out, aux)
+>>> a = dict(zip(AUX, aux))
+>>> bool(np.isclose(out[3], 800.0 * np.cos(0.05))), bool(np.isclose(out[2], -a["thrust"] / (a["isp"] * p.g)))
+(True, True)
+"""
 
 #: Columns of :func:`rates`' auxiliary output.
 AUX = ("Vdot", "nudot", "mdot", "xdot", "h", "mach", "alpha_deg", "thrust", "isp", "CL", "CD", "margin")

@@ -49,6 +49,13 @@ def uncached(kernels=REPORT_KERNELS) -> list[str]:
     list of str
         Those without a fresh on-disk cache index; a kernel whose cache cannot be located counts
         as uncached.
+
+    Examples
+    --------
+    >>> uncached([])                                            # nothing asked, nothing to compile
+    []
+    >>> set(uncached()) <= {f"{module}.{name}" for module, name in REPORT_KERNELS}
+    True
     """
     missing = []
     for module, name in kernels:

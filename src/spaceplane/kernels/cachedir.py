@@ -61,6 +61,15 @@ def writable(path) -> bool:
     Parameters
     ----------
     path : str or Path
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> (folder / "file").write_text("x")
+    1
+    >>> writable(folder / "new" / "sub"), writable(folder / "file" / "sub")   # made on the way; a file is no folder
+    (True, False)
     """
     try:
         os.makedirs(path, exist_ok=True)
@@ -71,7 +80,20 @@ def writable(path) -> bool:
 
 
 def user_cache_candidates() -> list[Path]:
-    """The per-user folders tried for the cache, in order (those that can be named at all)."""
+    """The per-user folders tried for the cache, in order (those that can be named at all).
+
+    Examples
+    --------
+    >>> import os
+    >>> from unittest import mock
+    >>> with mock.patch.dict(os.environ, {"XDG_CACHE_HOME": "/srv/cache"}):
+    ...     first = user_cache_candidates()[0]
+    >>> first.as_posix()                                        # XDG_CACHE_HOME first, then ~/.cache
+    '/srv/cache/spaceplane/numba'
+    >>> with mock.patch.dict(os.environ, {"XDG_CACHE_HOME": "relative/cache"}):   # a relative one is ignored
+    ...     "relative" in str(user_cache_candidates()[0])
+    False
+    """
     out = []
     xdg = os.environ.get("XDG_CACHE_HOME", "")
     if xdg and os.path.isabs(xdg):
@@ -99,6 +121,21 @@ def choose(package_dir=None, *, quiet: bool = False) -> tuple:
     tuple
         ``(kind, folder)``: kind ``"numba_cache_dir"``, ``"in_tree"``, ``"user"`` or ``"none"``;
         folder a str, or None for ``"in_tree"`` and ``"none"``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from unittest import mock
+    >>> given = tempfile.mkdtemp()
+    >>> with mock.patch.dict(os.environ, {"NUMBA_CACHE_DIR": given}):
+    ...     choose() == ("numba_cache_dir", given)               # 1. numba's own setting, as is
+    True
+    >>> package = tempfile.mkdtemp()
+    >>> with mock.patch.dict(os.environ, {"NUMBA_CACHE_DIR": ""}):
+    ...     choose(package)                                     # 2. beside the sources
+    ('in_tree', None)
+    >>> os.path.isdir(os.path.join(package, "kernels", "__pycache__"))
+    True
     """
     given = os.environ.get("NUMBA_CACHE_DIR", "")
     if given and writable(given):
@@ -123,7 +160,15 @@ def _point_numba_at(folder: str) -> None:
 
 
 def choice() -> tuple:
-    """:func:`choose`, made once per process."""
+    """:func:`choose`, made once per process.
+
+    Examples
+    --------
+    >>> choice() is choice()                                    # decided once per process
+    True
+    >>> choice()[0] in ("numba_cache_dir", "in_tree", "user", "none")
+    True
+    """
     global _CHOICE
     if _CHOICE is None:
         _CHOICE = choose()
@@ -145,6 +190,15 @@ def kernel_sources(package_dir) -> list[Path]:
     ----------
     package_dir : str or Path
         A top-level package's folder.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> package = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (package / "fast.py").write_text("from spaceplane.kernels.cachedir import njit")
+    >>> _ = (package / "plain.py").write_text("import numba")
+    >>> [p.name for p in kernel_sources(package)]               # only the module that decorates through njit
+    ['fast.py']
     """
     key = str(Path(package_dir).resolve())
     if key not in _SOURCES:
@@ -166,6 +220,16 @@ def kernel_stamp(package_dir) -> tuple:
     Parameters
     ----------
     package_dir : str or Path
+
+    Examples
+    --------
+    >>> import hashlib, pathlib, tempfile
+    >>> package = pathlib.Path(tempfile.mkdtemp())
+    >>> (package / "sub").mkdir()
+    >>> text = b"from spaceplane.kernels.cachedir import njit"
+    >>> _ = (package / "sub" / "fast.py").write_bytes(text)
+    >>> kernel_stamp(package) == (("sub/fast.py", hashlib.sha256(text).hexdigest()),)
+    True
     """
     key = str(Path(package_dir).resolve())
     if key not in _STAMPS:
@@ -238,6 +302,16 @@ def njit(*args, **kwargs):
         As for ``numba.njit``.
     kwargs : dict
         As for ``numba.njit``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> horner_sum = njit(lambda c, x: c[0] + x * (c[1] + x * c[2]))   # no cache: numba.njit as is
+    >>> horner_sum(np.array([1.0, 2.0, 3.0]), 2.0)             # 1 + 2 x + 3 x^2 at x = 2
+    17.0
+    >>> from spaceplane.kernels.pointmass import horner        # the package's kernels: cached where a folder is writable
+    >>> type(horner._cache).__name__ == ("NullCache" if choice()[0] == "none" else "FunctionCache")
+    True
     """
     if kwargs.get("cache"):
         kwargs["cache"] = choice()[0] != "none"

@@ -969,6 +969,13 @@ def simulate_batch(
     Returns
     -------
     summary, history, n_rec, demand : as :func:`simulate_serial`
+
+    Examples
+    --------
+    >>> import inspect
+    >>> same = list(inspect.signature(simulate_serial.py_func).parameters)
+    >>> list(inspect.signature(simulate_batch).parameters) == same      # the serial kernel's arguments, in order
+    True
     """
     args = (
         x0,
@@ -1028,6 +1035,13 @@ def map_on_threads(fn, items) -> list:
     fn : callable
         Called once per item, results returned in the order of ``items``.
     items : iterable
+
+    Examples
+    --------
+    >>> map_on_threads(lambda k: k * k, range(6))               # in the order of the items, whatever the threads
+    [0, 1, 4, 9, 16, 25]
+    >>> map_on_threads(len, [])
+    []
     """
     items = list(items)
     n_threads = max(1, min(get_num_threads(), len(items)))

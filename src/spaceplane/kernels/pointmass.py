@@ -76,15 +76,63 @@ DEG = math.pi / 180.0
 # delete their __pycache__/*.nbi, or they keep the old code. The numpy error model (inf/nan, no exception
 # paths) is the simulation kernel's; with tuple arguments it keeps the Monte Carlo rate.
 
-#: Table 1 as plain arrays: Mach grid (n,), drag (drag factor applied) and lift rows (n, k).
 PolarTable = namedtuple("PolarTable", "mach cd cl")
-#: ``scale A(h [km]) B(M)``: the scale and the ascending numerator/denominator coefficients of A, B.
+PolarTable.__doc__ = """Table 1 as plain arrays: Mach grid (n,), drag (drag factor applied) and lift rows (n, k).
+
+Examples
+--------
+>>> import numpy as np
+>>> from spaceplane.vehicles import load_vehicle
+>>> p = load_vehicle().polar
+>>> t = PolarTable(p.mach, 1.1 * np.asarray(p.cd_poly), np.asarray(p.cl_poly))   # what polar_table builds
+>>> i = 3                                                    # at a grid node: the row's polynomials in alpha
+>>> CD, CL = polar(t, float(p.mach[i]), 5.0)
+>>> bool(np.isclose(CL, np.polynomial.polynomial.polyval(5.0, p.cl_poly[i]), rtol=1e-14, atol=0))
+True
+>>> bool(np.isclose(CD, 1.1 * np.polynomial.polynomial.polyval(5.0, p.cd_poly[i]), rtol=1e-14, atol=0))
+True
+"""
 SeparableRational = namedtuple("SeparableRational", "scale h_num h_den m_num m_den")
-#: Eqs (12)-(13): the maximum thrust and the specific impulse, each a :class:`SeparableRational`.
+SeparableRational.__doc__ = """``scale A(h [km]) B(M)``: the scale and the ascending numerator/denominator coefficients of A, B.
+
+Examples
+--------
+>>> import numpy as np
+>>> f = SeparableRational(2.0, np.array([1.0, 1.0]), np.array([1.0]), np.array([0.0, 1.0]), np.array([1.0, 0.5]))
+>>> separable_rational(f, 1000.0, 2.0)                      # 2 (1 + h[km]) M / (1 + M/2) at 1 km, Mach 2
+4.0
+"""
 EngineModel = namedtuple("EngineModel", "thrust isp")
-#: ``kind`` 0: the paper's closed forms, eqs (5)-(7), with their constants in ``params``;
-#: ``kind`` 1: tables on a uniform altitude grid, ascending in ``neg_log_rho``, of h, a and h_s.
+EngineModel.__doc__ = """Eqs (12)-(13): the maximum thrust and the specific impulse, each a :class:`SeparableRational`.
+
+Examples
+--------
+>>> from spaceplane.vehicles import load_vehicle
+>>> engine = load_vehicle().engine
+>>> e = engine_model(engine)
+>>> e.thrust.scale, e.thrust.h_num.tolist()                 # eq (12): 9.63 (8000 - 190 h[km]) / (1 + 0.012 h[km]^2) ...
+(9.63, [8000.0, -190.0])
+>>> bool(abs(separable_rational(e.isp, 20e3, 5.0) - engine.specific_impulse(20e3, 5.0)) < 1e-9)   # eq (13)
+True
+"""
 AtmosphereModel = namedtuple("AtmosphereModel", "kind params neg_log_rho h a hs")
+AtmosphereModel.__doc__ = """``kind`` 0: the paper's closed forms, eqs (5)-(7), with their constants in ``params``;
+``kind`` 1: tables on a uniform altitude grid, ascending in ``neg_log_rho``, of h, a and h_s.
+
+Examples
+--------
+>>> import math
+>>> from spaceplane.environment.atmosphere import get_atmosphere
+>>> paper = atmosphere_model(get_atmosphere("paper"))
+>>> paper.kind, float(paper.params[0]), float(paper.params[2])   # closed form: rho0 [kg/m^3], H [m] of eq (5)
+(0, 1.225, 7092.0)
+>>> std = atmosphere_model(get_atmosphere("ussa1976"))
+>>> std.kind, float(std.h[1] - std.h[0])                    # tabulated every 5 m
+(1, 5.0)
+>>> i = int(abs(std.h).argmin())                            # sea level: the 1976 standard's 1.225 kg/m^3, 340.294 m/s
+>>> round(math.exp(-std.neg_log_rho[i]), 4), round(float(std.a[i]), 3)
+(1.225, 340.294)
+"""
 
 # flight_state status
 OK, OUTSIDE_ATMOSPHERE = 0, 1
@@ -487,6 +535,17 @@ def polar_table(polar) -> PolarTable:
     ----------
     polar : Polar
         The vehicle's lift/drag polar.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> p = load_vehicle().polar
+    >>> t = polar_table(p)
+    >>> bool(np.allclose(t.cd, p.drag_factor * np.asarray(p.cd_poly), rtol=1e-15, atol=0)), bool(np.array_equal(t.cl, p.cl_poly))
+    (True, True)
+    >>> t.mach.flags.c_contiguous, t.cd.shape == np.shape(p.cd_poly)   # plain contiguous arrays for the kernels
+    (True, True)
     """
     return PolarTable(
         np.ascontiguousarray(polar.mach, dtype=float),
@@ -502,6 +561,16 @@ def engine_model(engine) -> EngineModel:
     ----------
     engine : SeparableRationalEngine
         The vehicle's engine.
+
+    Examples
+    --------
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> engine = load_vehicle().engine
+    >>> e = engine_model(engine)
+    >>> bool(abs(separable_rational(e.thrust, 20e3, 5.0) - engine.max_thrust(20e3, 5.0)) < 1e-6)   # eq (12) [N]
+    True
+    >>> e.isp.scale == engine.isp_scale, e.isp.m_den.dtype.name
+    (True, 'float64')
     """
 
     def factor(scale, alt, mach):

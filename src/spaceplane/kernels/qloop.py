@@ -25,11 +25,30 @@ __all__ = ["DEG", "QLoopModel", "q_loop_rates", "q_loop_jacobian"]
 
 DEG = math.pi / 180.0
 
-#: The reference point and the model tables: mass [kg], S [m^2], g [m/s^2], R [m], the reference
-#: Mach number, thrust [N] and scale height [m], the flags ``moving_thrust`` (eq 12's maximum
-#: thrust follows the state, scaled to the reference thrust at the reference) and ``moving_mach``
-#: (the polar at the state's Mach number), and the polar, engine and atmosphere tables.
 QLoopModel = namedtuple("QLoopModel", "mass S g R mach thrust scale_height moving_thrust moving_mach polar engine atm")
+QLoopModel.__doc__ = """The reference point and the model tables: mass [kg], S [m^2], g [m/s^2], R [m], the reference
+Mach number, thrust [N] and scale height [m], the flags ``moving_thrust`` (eq 12's maximum
+thrust follows the state, scaled to the reference thrust at the reference) and ``moving_mach``
+(the polar at the state's Mach number), and the polar, engine and atmosphere tables.
+
+Examples
+--------
+>>> import math
+>>> import numpy as np
+>>> from spaceplane.control.qcontrol import reference_from_condition
+>>> from spaceplane.kernels.pointmass import atmosphere_model, engine_model, polar_table
+>>> from spaceplane.reference.conditions import flight_conditions
+>>> from spaceplane.vehicles import load_vehicle
+>>> v = load_vehicle()
+>>> r = reference_from_condition(v, flight_conditions(v, "table").at(2.0)[0])
+>>> p = QLoopModel(r.mass, r.reference_area, r.gravity, r.planet_radius, r.mach, r.thrust, r.scale_height, False,
+...                False, polar_table(v.polar), engine_model(v.engine), atmosphere_model(v.atmosphere_model()))
+>>> x = np.array([r.V, r.gamma, r.dynamic_pressure])
+>>> V_dot = q_loop_rates(p, x, r.V, r.gamma, r.dynamic_pressure, r.alpha)[0]
+>>> drag = r.CD * r.dynamic_pressure * r.reference_area     # eq (1) with the reference's thrust and CD
+>>> bool(abs(V_dot - ((r.thrust * math.cos(r.alpha) - drag) / r.mass - r.gravity * math.sin(r.gamma))) < 1e-9)
+True
+"""
 
 
 @njit(cache=True)

@@ -148,7 +148,18 @@ _O = {name: k for k, name in enumerate(OUTPUT_NAMES)}
 
 
 class PlanetParams(NamedTuple):
-    """The planet, as the kernel reads it (built by :mod:`spaceplane.environment.planet`)."""
+    """The planet, as the kernel reads it (built by :mod:`spaceplane.environment.planet`).
+
+    Examples
+    --------
+    >>> import math
+    >>> from spaceplane.environment.planet import get_planet
+    >>> p = get_planet("wgs84").kernel_params()
+    >>> p.kind == PLANET_WGS84, p.radius, round(1 / p.flattening, 9)   # WGS-84: a [m], 1/f
+    (True, 6378137.0, 298.257223563)
+    >>> round(p.omega * 86164.0905 / (2 * math.pi), 6)             # one turn per sidereal day
+    1.0
+    """
 
     kind: int  #: PLANET_FLAT, PLANET_SPHERICAL, PLANET_CURVED or PLANET_WGS84
     mu: float  #: gravitational parameter [m^3/s^2] (spherical, wgs84)
@@ -162,7 +173,18 @@ class PlanetParams(NamedTuple):
 
 
 class AirParams(NamedTuple):
-    """The atmosphere, as the kernel reads it (built by :mod:`spaceplane.environment.atmosphere`)."""
+    """The atmosphere, as the kernel reads it (built by :mod:`spaceplane.environment.atmosphere`).
+
+    Examples
+    --------
+    >>> from spaceplane.environment.atmosphere import get_atmosphere, kernel_air_params
+    >>> a = kernel_air_params(get_atmosphere("ussa1976"))
+    >>> a.kind == ATM_USSA1976, a.table.shape[0] == len(USSA_ROWS)
+    (True, True)
+    >>> rho, sound, T, p = air_data(a, 0.0)                      # sea level of the 1976 standard
+    >>> round(rho, 4), round(sound, 3), T, bool(abs(sound**2 - a.gamma * a.gas_constant * T) < 1e-9)
+    (1.225, 340.294, 288.15, True)
+    """
 
     kind: int  #: ATM_PAPER, ATM_USSA1976, ATM_EXPONENTIAL or ATM_TABLE
     gamma: float  #: ratio of specific heats
@@ -176,7 +198,17 @@ class AirParams(NamedTuple):
 
 
 class WindParams(NamedTuple):
-    """The wind relative to the Earth, north-east-down [m/s] (built by :mod:`spaceplane.environment.wind`)."""
+    """The wind relative to the Earth, north-east-down [m/s] (built by :mod:`spaceplane.environment.wind`).
+
+    Examples
+    --------
+    >>> from spaceplane.environment.wind import WindProfile
+    >>> w = WindProfile(altitude=(0.0, 1000.0), north=(0.0, 10.0), east=(0.0, 0.0), down=(0.0, 0.0)).kernel_params()
+    >>> w.kind == WIND_PROFILE, w.profile.shape == (len(WIND_ROWS), 2)
+    (True, True)
+    >>> [float(c) for c in wind_ned(w, 500.0)]                  # linear between the nodes
+    [5.0, 0.0, 0.0]
+    """
 
     kind: int  #: WIND_STEADY or WIND_PROFILE
     ned: np.ndarray  #: steady wind, shape (3,)
@@ -184,7 +216,18 @@ class WindParams(NamedTuple):
 
 
 class BodyParams(NamedTuple):
-    """Mass properties and constant-coefficient aerodynamics of the rigid body."""
+    """Mass properties and constant-coefficient aerodynamics of the rigid body.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> I = np.diag([1.0e6, 3.0e7, 3.1e7])
+    >>> body = BodyParams(I, np.linalg.inv(I), 532.5, 24.0, 14.0, np.zeros(N_AERO), 0.0)
+    >>> coef = body.coefficients.copy(); coef[AERO_NAMES.index("CL")] = 0.2
+    >>> Fx, Fy, Fz, L, M, N, V = aero_forces(body._replace(coefficients=coef), 0.5, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    >>> V, float(Fz), -0.5 * 0.5 * V**2 * 532.5 * 0.2          # lift alone, along -z at zero alpha: -q S CL [N]
+    (100.0, -266250.0, -266250.0)
+    """
 
     inertia: np.ndarray  #: (3, 3) about the centre of mass, body axes [kg m^2]
     inertia_inv: np.ndarray  #: its inverse
