@@ -41,7 +41,16 @@ __all__ = [
 
 @dataclass
 class Section:
-    """What a section module's ``build(ctx)`` returns."""
+    """What a section module's ``build(ctx)`` returns.
+
+    Examples
+    --------
+    >>> s = Section("rotary", "Rotary derivatives", skipped="the vehicle file has no [ascent]")
+    >>> s.html, s.comparisons, s.answer                         # a skipped section carries nothing else
+    ('', [], ())
+    >>> Section("a", "A").comparisons is not Section("b", "B").comparisons   # each its own list
+    True
+    """
 
     id: str
     title: str
@@ -55,7 +64,23 @@ class Section:
 
 @dataclass
 class ReportContext:
-    """Shared state of one report build: the vehicle, options, output folder and a result cache."""
+    """Shared state of one report build: the vehicle, options, output folder and a result cache.
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> import numpy as np
+    >>> from pathlib import Path
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ctx = ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp()))
+    >>> calls = []
+    >>> [ctx.cached("roots", lambda: calls.append(1) or 42) for _ in range(2)], len(calls)   # computed once
+    ([42, 42], 1)
+    >>> ctx.write_json("data/x.json", {"g": np.float64(9.80665)}), ctx.files
+    ('data/x.json', ['data/x.json'])
+    >>> json.loads((ctx.out / "data/x.json").read_text()), ctx.has_paper   # NumPy values converted; no paper values
+    ({'g': 9.80665}, False)
+    """
 
     vehicle: Vehicle
     out: Path
@@ -187,6 +212,15 @@ def compile_estimate_s() -> float | None:
 
     See :mod:`spaceplane.kernels.cache`; the figure is :data:`FIRST_RUN_COMPILE_S` scaled to the
     cores this process may use (the compiles run in two processes at once).
+
+    Examples
+    --------
+    >>> from spaceplane.kernels.cache import uncached
+    >>> estimate = compile_estimate_s()
+    >>> (estimate is None) == (not uncached())                  # None exactly when every report kernel is cached
+    True
+    >>> estimate in (None, FIRST_RUN_COMPILE_S, 1.6 * FIRST_RUN_COMPILE_S)
+    True
     """
     from spaceplane.kernels.cache import uncached
 
@@ -321,6 +355,21 @@ def build_report(
     dict
         Summary: path, the vehicle's scoring, the scoreboard (reproduced / explained / unexplained per
         table), the totals (``cells``), every compared cell, seconds taken.
+
+    Examples
+    --------
+    >>> import dataclasses, json, tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> bare = dataclasses.replace(load_vehicle("navion"), derivatives={})   # a file with no data to analyse
+    >>> out = Path(tempfile.mkdtemp()) / "report"
+    >>> summary = build_report(bare, out, quick=True, render_workers=0)
+    >>> summary["cells"], summary["scoring"]["scored"]         # no paper values: nothing scored
+    ({'reproduced': 0, 'explained': 0, 'unexplained': 0}, False)
+    >>> json.loads((out / "report.json").read_text())["cells"] == summary["cells"]
+    True
+    >>> (out / "index.html").read_text().count("</b>: ") == len(SECTIONS)   # each section named once, with why
+    True
     """
     start = time.perf_counter()
     out_dir = Path(out_dir)
@@ -438,6 +487,20 @@ def consistency_banner(conditions) -> str:
     ----------
     conditions : FlightConditions
         The report's reference points; empty string when it has no warnings.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from spaceplane.reference import check_consistency, flight_conditions
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> conditions = flight_conditions(v, "table")
+    >>> consistency_banner(conditions)                          # the paper's table and its ascent agree within 3 %
+    ''
+    >>> strict = dataclasses.replace(conditions, warnings=check_consistency(v, tolerance=0.001))   # within 0.1 %
+    >>> banner = consistency_banner(strict)
+    >>> banner.count("<li>") == len(strict.warnings) > 0, "<code>table</code>" in banner
+    (True, True)
     """
     if not conditions.warnings:
         return ""

@@ -137,6 +137,12 @@ def column_formatter(values, digits=4):
     -------
     callable
         float -> str.
+
+    Examples
+    --------
+    >>> f = column_formatter([12.3456, 2.25, -2e-5])            # 4 figures for the largest: 2 decimals for all
+    >>> f(12.3456), f(2.25), f(-2e-5), f(None)                  # -2e-5 is 0 beside 12.35
+    ('12.35', '2.25', '0', '–')
     """
     finite = [abs(float(v)) for v in values if v is not None and math.isfinite(float(v)) and v != 0]
     if not finite:
@@ -169,6 +175,15 @@ def table(headers, rows, *, left_columns=1, caption=None) -> str:
         How many leading columns are left-aligned.
     caption : str, optional
         Table caption (escaped).
+
+    Examples
+    --------
+    >>> import re
+    >>> page = table(["Mach", "K1 [deg/deg]"], [["2", 1.04712], ["<3>", 5.29]], caption="gains")
+    >>> re.findall(r"<td[^>]*>([^<]*)</td>", page)               # numbers by fmt, strings escaped
+    ['2', '1.047', '&lt;3&gt;', '5.290']
+    >>> page.count('<th class="l">'), page.count("<caption>gains</caption>")   # one left-aligned column
+    (1, 1)
     """
     out = ['<div class="scroll"><table>']
     if caption:
@@ -209,6 +224,13 @@ def display_unit(cell) -> tuple[str, float]:
     Parameters
     ----------
     cell : Cell
+
+    Examples
+    --------
+    >>> from spaceplane.verification.tolerance import Cell, Reason, Tolerance
+    >>> t = Tolerance(rel=0.01, reason=Reason("1 %", rel=0.01))
+    >>> display_unit(Cell("Mach 2", "thrust", 1.2e6, 1.21e6, t, unit="N")), display_unit(Cell("Mach 2", "V", 600.0, 601.0, t, unit="m/s"))
+    (('kN', 0.001), ('m/s', 1.0))
     """
     return DISPLAY_UNITS.get(cell.unit, (cell.unit, 1.0))
 
@@ -224,6 +246,17 @@ def cell_value(cell, value, as_printed: bool = False) -> str:
         ``cell.paper`` or ``cell.computed``.
     as_printed : bool
         A published value: its own digits (2.2, not 2.200).
+
+    Examples
+    --------
+    >>> from spaceplane.verification.tolerance import Cell, Reason, Tolerance, claim, count
+    >>> t = Tolerance(rel=0.01, reason=Reason("1 %", rel=0.01))
+    >>> thrust = Cell("Mach 2", "thrust", 1.2e6, 1.2034e6, t, unit="N")
+    >>> cell_value(thrust, thrust.paper, as_printed=True), cell_value(thrust, thrust.computed)   # shown in kN
+    ('1200', '1203')
+    >>> c = claim("Mach 2", "stable", True)
+    >>> cell_value(c, c.paper), cell_value(count("all", "unstable points", 2, 2), 2.0)
+    ('yes', '2')
     """
     if cell.kind == "claim":
         return "yes" if value >= 0.5 else "no"
@@ -276,6 +309,18 @@ def comparison_html(comp, paper_label: str = "paper") -> str:
         Published and computed cells with their tolerances.
     paper_label : str
         Heading of the paper's values ('paper', or 'NAL paper, for comparison').
+
+    Examples
+    --------
+    >>> from spaceplane.verification.tolerance import Cell, ComparisonTable, Tolerance, printed_decimals
+    >>> t = Tolerance(abs=0.0005, reason=printed_decimals(3))
+    >>> comp = ComparisonTable("Fig. 8", "gains", (Cell("Mach 2", "K1", 1.047, 1.0475, t, mach=2.0),
+    ...                                            Cell("Mach 3", "K1", 5.29, 5.30, t, mach=3.0)))
+    >>> page = comparison_html(comp)
+    >>> page.count('<th colspan="2">Mach'), page.count('<td class="reproduced"'), page.count('<td class="unexplained"')
+    (2, 1, 1)
+    >>> "Every cell of Fig. 8 (2)" in page                       # the per-cell list behind a <details>
+    True
     """
     out = []
     grid = [c for c in comp.cells if c.mach is not None and c.kind == "value"]
@@ -344,6 +389,19 @@ def comparison_table(comp, paper_label: str = "paper") -> str:
         Published and computed cells with their tolerances.
     paper_label : str
         Heading of the paper's values.
+
+    Examples
+    --------
+    >>> import re
+    >>> from spaceplane.verification.tolerance import Cell, ComparisonTable, Tolerance, printed_decimals
+    >>> t = Tolerance(abs=0.0005, reason=printed_decimals(3))
+    >>> comp = ComparisonTable("Fig. 8", "gains", (Cell("Mach 3", "K1", 5.29, 5.30, t, mach=3.0),
+    ...                                            Cell("Mach 2", "K1", 1.047, 1.0475, t, mach=2.0)))
+    >>> page = comparison_table(comp)
+    >>> re.findall(r'<td class="l">(Mach .)</td>', page)           # by Mach number
+    ['Mach 2', 'Mach 3']
+    >>> re.findall(r">(pass|FAIL)<", page), "+0.19 %" in page   # 5.30 - 5.29 = 0.01: 0.19 % of 5.29
+    (['pass', 'FAIL'], True)
     """
     rows = []
     order = sorted(range(len(comp.cells)), key=lambda i: (comp.cells[i].mach is None, comp.cells[i].mach or 0.0, i))
@@ -389,6 +447,14 @@ def figure(src, caption) -> str:
         Relative path of the image.
     caption : str
         Caption, following the paper's numbering ('Fig. 4 (b) ...').
+
+    Examples
+    --------
+    >>> page = figure("figures/fig4.png", "Fig. 4 <a>")
+    >>> 'alt="Fig. 4 &lt;a&gt;"' in page, '<a class="data" href="figures/fig4.csv">data (CSV)</a>' in page
+    (True, True)
+    >>> "data (CSV)" in figure("photo.png", "a photograph")     # a CSV only beside a drawn figure
+    False
     """
     data = src.removesuffix(".png") + ".csv" if src.startswith("figures/") and src.endswith(".png") else None
     link = f' <a class="data" href="{esc(data)}">data (CSV)</a>' if data else ""
@@ -412,6 +478,16 @@ def size_images(page: str, figures: dict) -> str:
         HTML with images made by :func:`figure`.
     figures : dict
         Relative image path -> the description returned by ``spaceplane.plots._style.save``.
+
+    Examples
+    --------
+    >>> page = figure("figures/fig4.png", "Fig. 4")
+    >>> meta = {"display_width_px": 640, "display_height_px": 480, "dpi": 150, "min_font_pt": 7.0}
+    >>> sized = size_images(page, {"figures/fig4.png": meta})
+    >>> 'width="640" height="480" data-dpi="150" data-min-font-pt="7"' in sized, '<figcaption style="width:640px">' in sized
+    (True, True)
+    >>> size_images(page, {}) == page                           # a figure not drawn keeps no size
+    True
     """
 
     def attrs(match):

@@ -24,6 +24,17 @@ def answers_html(sections) -> str:
     ----------
     sections : sequence of Section
         Built sections (skipped ones are ignored).
+
+    Examples
+    --------
+    >>> from spaceplane.report.builder import Section
+    >>> shown = Section("modes", "Dynamic stability", answer=("Is it stable?", "<p>No: the phugoid diverges.</p>"))
+    >>> left_out = Section("rotary", "Rotary derivatives", skipped="no geometry", answer=("?", "<p>-</p>"))
+    >>> page = answers_html([shown, left_out, Section("design", "Design")])   # one box: the section shown that answers
+    >>> page.count('<div class="answer">'), '<a href="#modes">the section: Dynamic stability</a>' in page
+    (1, True)
+    >>> answers_html([Section("design", "Design")])             # nothing answered: no box at all
+    ''
     """
     boxes = []
     for s in sections:
@@ -45,6 +56,15 @@ def not_analysed_html(sections) -> str:
     Parameters
     ----------
     sections : sequence of Section
+
+    Examples
+    --------
+    >>> from spaceplane.report.builder import Section
+    >>> sections = [Section("modes", "Modes"), Section("rotary", "Rotary", skipped="no <geometry>")]
+    >>> not_analysed_html(sections).count("<li>"), "<b>Rotary</b>: no &lt;geometry&gt;" in not_analysed_html(sections)
+    (1, True)
+    >>> not_analysed_html(sections[:1])                         # every section shown: no list
+    ''
     """
     items = [f"<li><b>{esc(s.title)}</b>: {esc(s.skipped)}</li>" for s in sections if s.skipped]
     if not items:
@@ -60,6 +80,23 @@ def scoreboard_html(scoreboard, scoring) -> str:
     scoreboard : list of dict
         One row per compared table (label, title, section, scored, counts, explanations).
     scoring : PaperScoring
+
+    Examples
+    --------
+    >>> import re
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> from spaceplane.verification.paper import paper_scoring
+    >>> rows = [
+    ...     {"label": "Table 2", "title": "modes", "section": "modes", "scored": True, "reproduced": 10,
+    ...      "explained": 2, "unexplained": 1, "explanations": {"why-spiral": "the spiral"}},
+    ...     {"label": "Fig. 8", "title": "gains", "section": "design", "scored": True, "reproduced": 5,
+    ...      "explained": 0, "unexplained": 0, "explanations": {}},
+    ... ]
+    >>> board = scoreboard_html(rows, paper_scoring(load_vehicle()))
+    >>> re.findall(r'id="cells-([a-z]+)">([0-9]+)<', board)           # the totals: sums of the rows, 3 not reproduced
+    [('passed', '15'), ('explained', '2'), ('unexplained', '1'), ('failed', '3')]
+    >>> scoreboard_html([], paper_scoring(load_vehicle("navion")))   # no paper values, no differences: nothing
+    ''
     """
     if not scoreboard:
         reason = scoring.reason if scoring.differences else ""
@@ -122,6 +159,20 @@ def index_html(vehicle, sections, scoreboard, provenance, scoring, conditions) -
     scoring : PaperScoring
     conditions : FlightConditions
         The report's reference points (their consistency warnings make the banner).
+
+    Examples
+    --------
+    >>> from spaceplane.reference import flight_conditions
+    >>> from spaceplane.report.builder import Section
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> from spaceplane.verification.paper import paper_scoring
+    >>> v = load_vehicle("navion")
+    >>> sections = [Section("modes", "Modes", html="<p>roots</p>"), Section("rotary", "Rotary", skipped="no geometry")]
+    >>> page = index_html(v, sections, [], {"seed": 0}, paper_scoring(v), flight_conditions(v, "table"))
+    >>> page.count("<section "), '<li><a href="#modes">Modes</a></li>' in page, '<li><a href="#rotary">' in page
+    (1, True, False)
+    >>> '<a href="#not-analysed">' in page, page.count(BACK)    # the skipped one only in the "not analysed" list
+    (True, 1)
     """
     from spaceplane.report.builder import consistency_banner
 

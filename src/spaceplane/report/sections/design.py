@@ -49,7 +49,22 @@ def _run(ctx, step):
 
 
 def step1_points(ctx):
-    """The report's step-1 design (computed once; Fig. 7 draws its assigned roots as the goals)."""
+    """The report's step-1 design (computed once; Fig. 7 draws its assigned roots as the goals).
+
+    Examples
+    --------
+    >>> import math, tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ctx = ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp()))
+    >>> points = step1_points(ctx)
+    >>> [p.mach for p in points], step1_points(ctx) is points   # its one reference point; computed once
+    ([0.158], True)
+    >>> lat = points[0].lateral.modes                           # class I, category B: T_R,max 1.4 s, T_2,min 20 s
+    >>> bool(abs(lat["roll"][0].real + 2 / 1.4) < 1e-9), bool(abs(lat["spiral"][0].real + math.log(2) / 40) < 1e-9)
+    (True, True)
+    """
     return ctx.cached("design:step1", lambda: _run(ctx, 1))
 
 
@@ -89,7 +104,27 @@ def _design_line(name, points) -> str:
 
 
 def answer(step1, step2) -> tuple:
-    """The two designs in a few lines: stability, gain size, where step 2 is the open loop or infeasible."""
+    """The two designs in a few lines: stability, gain size, where step 2 is the open loop or infeasible.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> ctx = ReportContext(vehicle=v, out=Path(tempfile.mkdtemp()))
+    >>> step1 = step1_points(ctx)
+    >>> step2 = design_points(v, [0.158], step=2, region="paper", reference=ctx.conditions)
+    >>> question, body = answer(step1, step2)
+    >>> question
+    'The two designs: do they stabilise the vehicle, and at what gains?'
+    >>> "step 2 needs no feedback" in body, bool(np.any(step2[0].lateral.gains))   # the open loop is in the region
+    (True, False)
+    >>> body.count("closed loop stable at Mach 0.158")          # both designs
+    2
+    """
     p = step1[0]
     sp = p.longitudinal.modes["short_period"][0]
     goals = (
@@ -126,6 +161,35 @@ def answer(step1, step2) -> tuple:
 
 
 def build(ctx):
+    """The §5 section: the step-1 and step-2 output-feedback designs at the reference points,
+    with their figures and, for the paper's vehicle, the paper's tables.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file has no 'clean' derivative
+        table or no design succeeds.
+
+    Examples
+    --------
+    >>> import dataclasses, tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")                              # a textbook aircraft: one reference point, no paper values
+    >>> ctx = ReportContext(vehicle=v, out=Path(tempfile.mkdtemp()))
+    >>> s = build(ctx)
+    >>> s.skipped, s.comparisons, s.html.count("<figure>"), "data/design_step1.json" in ctx.files
+    ('', [], 1, True)
+    >>> bare = ReportContext(vehicle=dataclasses.replace(v, derivatives={}), out=Path(tempfile.mkdtemp()))
+    >>> build(bare).skipped                                     # nothing to design
+    "the vehicle file has no 'clean' derivative table"
+    """
     vehicle = ctx.vehicle
     if "clean" not in vehicle.derivatives:
         return Section(id="design", title=TITLE, skipped="the vehicle file has no 'clean' derivative table")

@@ -72,6 +72,20 @@ def design_goals(ctx):
 
     The design section computes the same step-1 design (cached once per report); a vehicle whose
     design fails has no goal to draw.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.report.sections.design import step1_points
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ctx = ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp()))
+    >>> goals = design_goals(ctx)
+    >>> sorted(goals)
+    ['dutch_roll', 'roll', 'short_period', 'spiral']
+    >>> goals["dutch_roll"] == step1_points(ctx)[0].lateral.modes["dutch_roll"][0]   # the design's assigned root
+    True
     """
     from spaceplane.report.sections.design import step1_points
 
@@ -88,7 +102,23 @@ def design_goals(ctx):
 
 
 def answer(clean, mmap=None) -> tuple:
-    """The question 'stable at each Mach number, unaugmented?' answered from the computed modes."""
+    """The question 'stable at each Mach number, unaugmented?' answered from the computed modes.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> ctx = ReportContext(vehicle=v, out=Path(tempfile.mkdtemp()))
+    >>> clean = analyse_modes(v, [0.158], config="clean", reference=ctx.conditions)
+    >>> all(z.real < 0 for p in clean for m in MODE_NAMES for z in p.modes[m].eigenvalues)   # every root stable
+    True
+    >>> question, body = answer(clean)
+    >>> question, "<li>Mach 0.158: every mode stable</li>" in body
+    ('Is the vehicle stable at each Mach number, unaugmented?', True)
+    """
     groups: dict[tuple[str, ...], list[float]] = {}
     for p in clean:
         bad = tuple(m for m in MODE_NAMES if _unstable(p.modes[m]))
@@ -122,6 +152,32 @@ def answer(clean, mmap=None) -> tuple:
 
 
 def build(ctx):
+    """The §4 section: the unaugmented modes at the reference points (Fig. 7) and along the ascent,
+    with the paper's values beside them for the paper's vehicle.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file has no derivative table.
+
+    Examples
+    --------
+    >>> import dataclasses, tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.skipped, s.html.count("<figure>"), "every mode stable" in s.answer[1]   # Fig. 7 (a) and (b)
+    ('', 2, True)
+    >>> build(ReportContext(vehicle=dataclasses.replace(v, derivatives={}), out=Path(tempfile.mkdtemp()))).skipped
+    'the vehicle file has no derivative tables'
+    """
     vehicle = ctx.vehicle
     configs = list(vehicle.derivatives)
     if not configs:

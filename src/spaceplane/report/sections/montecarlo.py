@@ -34,6 +34,32 @@ def _stats_table(result) -> str:
 
 
 def build(ctx):
+    """The §6 Monte Carlo section: campaigns of the turbulent ascent and their statistics.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file lacks the Q controller's gains
+        or the clean derivative table.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")                              # a textbook aircraft: no Q controller to fly the ascent
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.id, v.q_controller is None, s.html
+    ('montecarlo', True, '')
+    >>> s.skipped
+    'the vehicle file lacks the [q_controller] gains or the clean derivative table that the §6 simulation needs'
+    """
     vehicle = ctx.vehicle
     if vehicle.q_controller is None or "clean" not in vehicle.derivatives:
         return Section(

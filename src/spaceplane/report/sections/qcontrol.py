@@ -17,6 +17,29 @@ TITLE = "Trajectory control: dynamic-pressure loop (App. 3, Fig. A-6)"
 
 
 def build(ctx):
+    """The App. 3 section: the dynamic-pressure loop's closed-loop poles along the schedule (Fig. A-6).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file has no Q controller gains.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.id, v.q_controller is None, s.skipped                 # no gains of App. 3 to analyse
+    ('qcontrol', True, 'the vehicle file has no [q_controller] gains')
+    """
     vehicle = ctx.vehicle
     if vehicle.q_controller is None:
         return Section(id="qcontrol", title=TITLE, skipped="the vehicle file has no [q_controller] gains")

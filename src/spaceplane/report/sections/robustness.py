@@ -60,6 +60,31 @@ def _spiral_goal(ctx) -> str:
 
 
 def build(ctx):
+    """The robustness section: loop-at-a-time stability margins of both designs (Nichols charts).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where there is no design to analyse.
+
+    Examples
+    --------
+    >>> import dataclasses, tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.title == TITLE_OTHER, s.skipped, s.html.count("<figure>")   # not the paper's vehicle; a Nichols chart per design
+    (True, '', 2)
+    >>> build(ReportContext(vehicle=dataclasses.replace(v, derivatives={}), out=Path(tempfile.mkdtemp()))).skipped
+    "no design to analyse: vehicle 'navion' has no derivative table for configuration 'clean' (it has: none)"
+    """
     v = ctx.vehicle
     title = TITLE if ctx.has_paper else TITLE_OTHER
     try:

@@ -42,6 +42,30 @@ def _study(ctx):
 
 
 def build(ctx):
+    """The Appendix 2 section: rotary derivatives by piston theory along the ascent (Figs. A-4, A-5).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file lacks the ascent, polar or
+        geometry it needs.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")                              # piston theory needs the ascent, the polar and the geometry
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.id, v.ascent is None, v.polar is None, s.skipped.startswith("the vehicle file has no [ascent], [aerodynamics.polar]")
+    ('rotary', True, True, True)
+    """
     vehicle = ctx.vehicle
     missing = [
         t

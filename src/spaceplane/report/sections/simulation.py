@@ -23,6 +23,32 @@ N_SEEDS_QUICK = 5
 
 
 def build(ctx):
+    """The §6 section: the augmented linearised ascent in clear-air turbulence (Figs. 13-14).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file lacks the Q controller, the
+        clean table or the reference conditions.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle("navion")
+    >>> s = build(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> s.id, v.q_controller is None, s.answer                  # left out: no answer box
+    ('simulation', True, ())
+    >>> "lacks the [q_controller] gains" in s.skipped
+    True
+    """
     vehicle = ctx.vehicle
     if vehicle.q_controller is None or "clean" not in vehicle.derivatives or vehicle.reference_conditions is None:
         return Section(
@@ -186,6 +212,18 @@ def answer(summary: dict, runs: str, comparison=None) -> tuple:
         Which runs.
     comparison : ComparisonTable, optional
         The §6 claims beside the paper.
+
+    Examples
+    --------
+    >>> summary = {
+    ...     "light": {"stable_fraction": 1.0, "max_abs_q_deviation_percent": 0.123, "max_abs_elevator_deg": 0.4},
+    ...     "0.1": {"stable_fraction": 0.95, "max_abs_q_deviation_percent": 0.5, "max_abs_elevator_deg": 1.25},
+    ... }
+    >>> question, body = answer(summary, "5 seeds")
+    >>> question.startswith("§6: does the augmented ascent stay stable"), body.count("<li>")
+    (True, 2)
+    >>> "<li>0.1 exceedance: stable in 95 % of the runs, max |Q−Q0| 0.50 % of Q0, max |Δδe| 1.25°</li>" in body
+    True
     """
     names = {"0.1": "0.1 exceedance"}
     items = "".join(

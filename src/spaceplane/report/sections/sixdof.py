@@ -28,6 +28,31 @@ LAUNCH_RUNS = 20
 
 
 def build(ctx):
+    """The 6-DOF section: Monte Carlo ascents in Dryden turbulence and §7's yaw-axis verdict.
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle has no 6-DOF ascent (no Q
+        controller gains, say).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> s = build(ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp())))
+    >>> s.id, s.title == TITLE_OTHER, s.html                    # not the paper's vehicle, and nothing to fly
+    ('sixdof', True, '')
+    >>> s.skipped
+    "no 6-DOF ascent for this vehicle: vehicle 'navion' has no [q_controller] gain table (eq 33)"
+    """
     v = ctx.vehicle
     try:
         setups = {}
@@ -197,7 +222,15 @@ def build(ctx):
 
 
 def zero_above_m(severity) -> float | None:
-    """The altitude [m] from which MIL-F-8785C's intensity of ``severity`` is zero (None: never, in the table)."""
+    """The altitude [m] from which MIL-F-8785C's intensity of ``severity`` is zero (None: never, in the table).
+
+    Examples
+    --------
+    >>> [zero_above_m(s) for s in SEVERITIES]                   # 45,000 ft and 65,000 ft; severe up to the table's end
+    [13716.0, 19812.0, None]
+    >>> zero_above_m("light") == 45000 * 0.3048
+    True
+    """
     from spaceplane.environment.turbulence import load_turbulence_table
 
     table = load_turbulence_table()
@@ -222,6 +255,22 @@ def answer(stats, mach_high, vd, ascent=None) -> tuple:
         :func:`spaceplane.simulation.yaw_axis.yaw_verdict`.
     ascent : AscentResult, optional
         The reference ascent (its altitude says where each intensity vanishes along the flight).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.simulation.yaw_axis import loss_statistics
+    >>> case = {"lost": loss_statistics(np.array([12.0, 12.0]), np.array([0, 0])), "lost_mach": [],
+    ...         "max_phi_deg": 3.0, "max_rudder_deg": 1.5}
+    >>> stats = {"cases": {("step1", "light"): case}}
+    >>> vd = {"sufficient": True, "reasons": [], "rudder": {"peak_ratio": 0.25, "peak_case": ("step1", "light")}}
+    >>> question, body = answer(stats, 6.7, vd)
+    >>> question
+    '§7: is the yaw-axis control sufficient at high Mach numbers?'
+    >>> "Mach ≥ 6.7): sufficient</b>" in body, "25.0 % of its limit" in body, "No run is lost." in body
+    (True, True, True)
+    >>> "light turbulence is zero above 45,000 ft (13.7 km)" in body
+    True
     """
     cases = stats["cases"]
     runs = next(iter(cases.values()))["lost"]["of"]
@@ -358,6 +407,15 @@ def loss_cells(lost) -> tuple[str, str]:
     ----------
     lost : dict
         :func:`spaceplane.simulation.yaw_axis.loss_statistics` of the case.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.simulation.yaw_axis import loss_statistics
+    >>> loss_cells(loss_statistics(np.array([12.0, 7.0, 12.0, 9.0]), np.array([0, 1, 0, 1])))   # two lost on alpha
+    ('|α − α_c| 2', '7.00, 8.00 [7.10–8.90]')
+    >>> loss_cells(loss_statistics(np.array([12.0]), np.array([0])))
+    ('–', '–')
     """
     if not lost["runs"]:
         return "–", "–"

@@ -25,11 +25,49 @@ TITLE_OTHER = "Reference ascent trajectory (§3, Fig. 4)"
 
 
 def ascent(ctx):
-    """The report's flown ascent: the one its reference points carry."""
+    """The report's flown ascent: the one its reference points carry.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> flown = ascent(ReportContext(vehicle=v, out=Path(tempfile.mkdtemp())))
+    >>> flown.final.mach == v.ascent.final_mach, flown.options["dynamic_pressure_Pa"] == v.ascent.dynamic_pressure_Pa
+    (True, True)
+    >>> ascent(ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp()))) is None   # nothing to fly
+    True
+    """
     return ctx.ascent
 
 
 def build(ctx):
+    """The §3 section: the constant-dynamic-pressure reference ascent (Fig. 4, Table A.1).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        The report's vehicle, reference points and output folder.
+
+    Returns
+    -------
+    Section
+        With ``skipped`` saying why it is left out where the vehicle file has no ascent, polar or engine.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from spaceplane.report.builder import ReportContext
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> s = build(ReportContext(vehicle=load_vehicle("navion"), out=Path(tempfile.mkdtemp())))
+    >>> s.title == TITLE_OTHER, s.skipped.endswith("so there is no constant-dynamic-pressure ascent to fly")
+    (True, True)
+    >>> s.skipped.split(",")[0]                                 # a textbook aircraft has none of the three
+    'the vehicle file has no [ascent] or [aerodynamics.polar] or [propulsion] table'
+    """
     vehicle = ctx.vehicle
     missing = [
         t
