@@ -56,7 +56,15 @@ COMMANDS = {
 
 
 class LazyGroup(click.Group):
-    """A click group whose subcommands are imported on first use."""
+    """A click group whose subcommands are imported on first use.
+
+    Examples
+    --------
+    >>> cli.list_commands(None) == list(COMMANDS)               # listed without importing a subcommand
+    True
+    >>> cli.get_command(None, "vehicles").name, cli.get_command(None, "no-such-command")
+    ('vehicles', None)
+    """
 
     def list_commands(self, ctx):
         return list(COMMANDS)
@@ -246,6 +254,18 @@ def main(argv=None, *, _exiting: bool = False) -> int:
     ----------
     argv : list of str, optional
         Arguments (default: ``sys.argv[1:]``).
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> out, err = io.StringIO(), io.StringIO()
+    >>> with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    ...     codes = main(["--version"]), main(["--frobnicate"])
+    >>> codes, out.getvalue() == f"spaceplane, version {__version__}\\n"
+    ((0, 2), True)
+    >>> line = err.getvalue()                                   # one line, no traceback
+    >>> line.count("\\n"), line.startswith("error: No such option"), "--frobnicate" in line
+    (1, True, True)
     """
     from spaceplane.cli._notices import Notices
 
@@ -283,6 +303,23 @@ def main(argv=None, *, _exiting: bool = False) -> int:
 
 
 def run() -> None:  # pragma: no cover - console script
+    """Console-script entry point: :func:`main` on ``sys.argv``, its status as the process's exit status.
+
+    An interrupted run exits at once after its clean-up (``os._exit``), before the interpreter's
+    finalisation could let a late signal kill the exit.
+
+    Examples
+    --------
+    >>> import contextlib, io, sys
+    >>> from unittest import mock
+    >>> with mock.patch.object(sys, "argv", ["spaceplane", "--frobnicate"]), contextlib.redirect_stderr(io.StringIO()):
+    ...     try:
+    ...         run()
+    ...     except SystemExit as exc:
+    ...         code = exc.code
+    >>> code                                                    # main's status, as the process's exit status
+    2
+    """
     import os
 
     code = main(_exiting=True)

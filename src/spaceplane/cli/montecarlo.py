@@ -304,6 +304,21 @@ def rich_progress(total_hint: int | None = None):
     ----------
     total_hint : int, optional
         The expected number of runs, until the first callback says.
+
+    Examples
+    --------
+    >>> import io
+    >>> from unittest import mock
+    >>> with rich_progress(10) as progress:                     # stderr is no terminal here: no bar
+    ...     progress(5, 10) is None
+    True
+    >>> screen = io.StringIO()
+    >>> terminal = lambda stderr: Console(file=screen, force_terminal=True, width=80)
+    >>> with mock.patch("spaceplane.cli.montecarlo.Console", terminal), rich_progress(10) as progress:
+    ...     progress(4, 10)
+    ...     progress(10, 10)
+    >>> "10/10" in screen.getvalue()                            # the bar, done
+    True
     """
 
     @contextlib.contextmanager
@@ -349,5 +364,10 @@ def severity_label(severity) -> str:
     Parameters
     ----------
     severity : str or float
+
+    Examples
+    --------
+    >>> severity_label("light"), severity_label(0.1), severity_label(1e-5)   # a name, or a probability of exceedance
+    ('light', '0.1', '1e-05')
     """
     return severity if isinstance(severity, str) else f"{severity:g}"

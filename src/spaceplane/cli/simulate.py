@@ -44,7 +44,23 @@ EARTH_HELP = (
 
 def launch_options(*, campaign: bool):
     """``--launch-latitude``, ``--launch-longitude`` and ``--azimuth`` of ``simulate`` and ``montecarlo``
-    (``campaign``: the defaults are the campaign file's), with one set of bounds."""
+    (``campaign``: the defaults are the campaign file's), with one set of bounds.
+
+    Examples
+    --------
+    >>> import click
+    >>> from click.testing import CliRunner
+    >>> @click.command()
+    ... @launch_options(campaign=False)
+    ... def start(launch_latitude, launch_longitude, azimuth):
+    ...     click.echo(f"{launch_latitude} {launch_longitude} {azimuth}")
+    >>> [p.name for p in start.params]
+    ['launch_latitude', 'launch_longitude', 'azimuth']
+    >>> CliRunner().invoke(start, ["--launch-latitude", "28.5", "--azimuth", "90"]).output
+    '28.5 None 90.0\\n'
+    >>> CliRunner().invoke(start, ["--launch-latitude", "90"]).exit_code   # a pole is outside the open bounds
+    2
+    """
 
     def default(value):
         return f"; default: the campaign's, else {value}]" if campaign else f", default {value}]"
