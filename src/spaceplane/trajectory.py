@@ -318,6 +318,17 @@ def ascent_model(vehicle, *, atmosphere, dynamic_pressure, initial_thrust=0.0) -
         Q [Pa].
     initial_thrust : float
         T_I [N] of eq (14).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> p = ascent_model(v, atmosphere=v.atmosphere_model(), dynamic_pressure=85e3, initial_thrust=1.0e6)
+    >>> p.Q, p.S, p.g, p.R, p.T_I                               # Q [Pa], S [m^2], g [m/s^2], R [m], T_I [N]
+    (85000.0, 532.5, 9.80665, 6378137.0, 1000000.0)
+    >>> bool(np.allclose(p.polar.cd, v.polar.drag_factor * np.asarray(v.polar.cd_poly), rtol=1e-15, atol=0)), p.atm.kind
+    (True, 0)
     """
     env = vehicle.environment
     return AscentModel(

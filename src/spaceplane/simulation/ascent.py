@@ -600,6 +600,20 @@ def batch_inputs(
         Per-run factors on single entries of b.
     record : bool
         Record time histories.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> setup = prepare(load_vehicle())
+    >>> rngs = [np.random.default_rng(0), np.random.default_rng(1)]
+    >>> runs, stepping = batch_inputs(setup, rngs, mass_scale=[1.0, 1.1], A_scale=[1.0, 2.0])
+    >>> bool(np.isclose(runs.y0[1, 2] / runs.y0[0, 2], 1.1)), bool(np.isclose(runs.initial_thrust[1] / runs.initial_thrust[0], 1.1))
+    (True, True)
+    >>> bool(np.array_equal(runs.A[1], 2 * runs.A[0])), bool(np.array_equal(runs.K[0], setup.plant.K))   # eq (35) scaled
+    (True, True)
+    >>> stepping.n_record == int(setup.t_max / setup.dt / setup.record_every) + 2, batch_inputs(setup, rngs, record=False)[1].n_record
+    (True, 1)
     """
     R = len(rngs)
     ones = np.ones(R)

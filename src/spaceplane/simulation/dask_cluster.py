@@ -74,6 +74,14 @@ def dask_client(workers, scheduler, client):
     ------
     (client, threads)
         The client and the numba threads per worker (None: the workers' own setting).
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("distributed")  # the montecarlo extra
+    >>> given = object()                                        # any client: used as is, no cluster started
+    >>> with dask_client(2, None, given) as (client, threads):
+    ...     client is given, threads
+    (True, None)
     """
     try:
         from distributed import Client, LocalCluster
@@ -205,6 +213,29 @@ def run_on_dask(client, spec, todo, seeds, factors, batches, histories, threads,
         ``finish(summary, histories, n_done)`` after each batch.
     n_done : int
         Runs already done.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("distributed")  # the montecarlo extra
+    >>> import numpy as np
+    >>> from distributed import Client
+    >>> from spaceplane.simulation.campaign import load_campaign
+    >>> from spaceplane.simulation.campaign_batch import setup_for, simulate_runs
+    >>> from spaceplane.simulation.dispersions import draw_factors
+    >>> from spaceplane.simulation.montecarlo import run_spec
+    >>> from spaceplane.simulation.seeds import run_seed
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> campaign = load_campaign("dispersed")
+    >>> spec = run_spec(campaign, load_vehicle())
+    >>> todo = np.array([0, 1]); seeds = run_seed(0, todo); factors = draw_factors(campaign.dispersions, seeds)
+    >>> done = {}
+    >>> def finish(summary, histories, n_done):
+    ...     done.update(zip(summary["run"].tolist(), summary["final_time_s"].tolist()))
+    >>> with Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as client:
+    ...     n, busy = run_on_dask(client, spec, todo, seeds, factors, [slice(0, 1), slice(1, 2)], False, None, finish, 0)
+    >>> here, _ = simulate_runs(setup_for(spec), todo, seeds, factors)   # the same runs in this process
+    >>> n, [done[i] for i in (0, 1)] == here["final_time_s"].tolist(), busy > 0
+    (2, True, True)
     """
     from distributed import as_completed
 

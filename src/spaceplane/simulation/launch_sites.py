@@ -59,6 +59,17 @@ def compare_launch_sites(
         "max_aileron_deg", "max_rudder_deg", "median_latitude_deg", "median_longitude_deg"}``, the time and
         speed over the completed runs (NaN if none), the demands over all runs; the last two NaN over the
         non-rotating Earth.
+
+    Examples
+    --------
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> sites = {"still": None, "east": (0.0, 0.0, 90.0), "west": (0.0, 0.0, 270.0)}   # from the equator
+    >>> r = compare_launch_sites(load_vehicle(), runs=1, turbulence="none", sites=sites)
+    >>> gain = (r["east"]["median_inertial_speed_mps"] - r["west"]["median_inertial_speed_mps"]) / 2
+    >>> bool(abs(gain / (7.292115e-5 * 6378137.0) - 1) < 0.01)   # the Earth's rotation: omega R, 465 m/s, each way
+    True
+    >>> abs(r["east"]["median_latitude_deg"]) < 1e-9, r["still"]["median_latitude_deg"]   # no gusts: along the equator
+    (True, nan)
     """
     sites = LAUNCH_SITES if sites is None else sites
     seeds = run_seed(seed, np.arange(runs))

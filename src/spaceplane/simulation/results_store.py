@@ -596,6 +596,25 @@ def read_summary(out):
     ----------
     out : path
         The campaign folder (or its ``summary`` subfolder).
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("pyarrow")      # the pyarrow extra
+    >>> import pathlib, tempfile
+    >>> import pyarrow as pa, pyarrow.parquet as pq
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> (out / "summary").mkdir()
+    >>> pq.write_table(pa.table({"run": [3, 1], "final_mach": [12.0, 11.5]}), out / "summary" / "part-000001.parquet")
+    >>> pq.write_table(pa.table({"run": [0, 2], "final_mach": [12.0, 9.0]}), out / "summary" / "part-000002.parquet")
+    >>> t = read_summary(out)                                    # the parts in the order they were written, sorted by run
+    >>> t.column("run").to_pylist(), t.column("final_mach").to_pylist()
+    ([0, 1, 2, 3], [12.0, 11.5, 9.0, 12.0])
+    >>> from spaceplane.errors import SpaceplaneError
+    >>> try:
+    ...     read_summary(out / "summary" / "elsewhere")
+    ... except SpaceplaneError as exc:
+    ...     str(exc).endswith("no campaign results (summary/part-*.parquet)")
+    True
     """
     out = Path(out)
     folder = out / "summary" if (out / "summary").is_dir() else out
@@ -617,6 +636,21 @@ def read_histories(out, runs=None):
         The campaign folder (flown with ``histories=True``).
     runs : int or sequence of int, optional
         Only these runs.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("pyarrow")      # the pyarrow extra
+    >>> import pathlib, tempfile
+    >>> import pyarrow as pa, pyarrow.parquet as pq
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> (out / "histories").mkdir()
+    >>> rows = {"run": [1, 0, 1, 0], "time_s": [0.04, 0.04, 0.0, 0.0], "mach": [1.34, 1.35, 1.33, 1.33]}
+    >>> pq.write_table(pa.table(rows), out / "histories" / "part-000001.parquet")
+    >>> t = read_histories(out)                                  # by run, then by time
+    >>> t.column("run").to_pylist(), t.column("time_s").to_pylist()
+    ([0, 0, 1, 1], [0.0, 0.04, 0.0, 0.04])
+    >>> read_histories(out, runs=1).column("mach").to_pylist()   # one run only
+    [1.33, 1.34]
     """
     folder = Path(out) / "histories"
     if not folder.is_dir():

@@ -845,6 +845,23 @@ def fly_reference_point(model, vehicle, gains, commands, dt: float, *, actuators
     -------
     summary : ndarray (N_SUM,)
     history : ndarray (n_steps, N_REC)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.kernels.closedloop import REC_NAMES
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> model = prepare_sixdof(v).model                         # the first reference point, Mach 1.5
+    >>> step = np.zeros((250, 3))
+    >>> step[:, 0] = np.radians(0.1)                            # 0.1 deg more elevator for 1 s
+    >>> free, one, two = (fly_reference_point(model, v, np.zeros(6), k * step, 0.004)[1] for k in (0, 1, 2))
+    >>> a = REC_NAMES.index("alpha_deg")
+    >>> bool(abs((two[-1, a] - free[-1, a]) / (one[-1, a] - free[-1, a]) - 2) < 1e-3)   # small perturbations: linear
+    True
+    >>> lateral = [REC_NAMES.index(k) for k in ("beta_deg", "phi_deg", "p_degps", "r_degps")]
+    >>> float(np.abs(two[:, lateral]).max())                    # a symmetric input moves no lateral state
+    0.0
     """
     x0 = np.zeros(ck.N_STATE)
     x0[: rb.N_RIGID] = model.reference_state()[: rb.N_RIGID]

@@ -99,6 +99,19 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
         Runs per case (seeds ``seed .. seed + runs - 1``).
     seed : int
         First seed.
+
+    Examples
+    --------
+    >>> from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> setup = prepare_sixdof(v, turbulence="dryden", severity="light")
+    >>> case = campaign_statistics({("step1", "light"): setup}, 2, 3)["cases"][("step1", "light")]   # seeds 3 and 4
+    >>> case["lost"]["of"], case["p_unstable"] == case["lost"]["fraction"], case["mach_range"]
+    (2, True, (1.33, 12.0))
+    >>> runs = [simulate_sixdof(v, seed=s, setup=setup).summary() for s in (3, 4)]   # the same runs one by one
+    >>> case["max_rudder_deg"] == max(r["max_abs_rudder_deg"] for r in runs)
+    True
     """
     # one vehicle, one flown Mach range: every case has the same bins
     out = {"mach": next(iter(setups.values())).demand_mach, "cases": {}}
@@ -199,6 +212,23 @@ def yaw_verdict(stats, mach_high: float) -> dict:
         (``peak_case``) and the largest fraction of runs of a case at a limit (``p_saturated``);
         ``p_lost`` (largest over the cases, anywhere), ``p_lost_high`` (lost at high Mach) and
         ``unreached`` (cases with no run at high Mach).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bins = np.array([2.0, 8.0])                             # Mach bins; high Mach from 6.7
+    >>> def case(rudder_peak_deg):
+    ...     peak = np.array([1.0, rudder_peak_deg])
+    ...     return {"envelope": {"aileron": (peak, peak, 0.2 * peak), "rudder": (peak, peak, peak)},
+    ...             "saturated_bins": np.zeros((5, 2, 3), bool), "limits_deg": {"aileron": (20.0,), "rudder": (27.0,)},
+    ...             "p_unstable": 0.0, "lost": loss_statistics(np.full(5, 12.0), np.zeros(5, int)),
+    ...             "lost_mach": [], "lost_cause": []}
+    >>> vd = yaw_verdict({"mach": bins, "cases": {("step1", "light"): case(13.5)}}, 6.7)
+    >>> vd["sufficient"], vd["rudder"]["peak_ratio"], vd["rudder"]["peak_case"]   # 13.5 of 27 deg
+    (True, 0.5, ('step1', 'light'))
+    >>> vd = yaw_verdict({"mach": bins, "cases": {("step1", "light"): case(27.0)}}, 6.7)
+    >>> vd["sufficient"], vd["reasons"]                         # the command reaches the rudder's limit
+    (False, ['the rudder command reaches 100 % of its position limit (step1/light)'])
     """
     hi = np.asarray(stats["mach"]) >= mach_high
     out: dict[str, Any] = {
