@@ -127,7 +127,14 @@ JSBSIM_STATES = {
 
 
 def available() -> bool:
-    """Whether the ``jsbsim`` module (the ``spaceplane[jsbsim]`` extra) is installed."""
+    """Whether the ``jsbsim`` module (the ``spaceplane[jsbsim]`` extra) is installed.
+
+    Examples
+    --------
+    >>> import importlib.util
+    >>> available() == (importlib.util.find_spec("jsbsim") is not None)   # the optional extra
+    True
+    """
     return _jsbsim is not None
 
 
@@ -178,6 +185,18 @@ class Flight:
     export : JSBSimExport
     log : list of (int, str)
         JSBSim's log records (level: 3 warning, 4 error, 5 fatal) while loading and starting.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import tempfile
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> flight = load(ex, root)
+    >>> flight.export is ex, flight.warnings()                  # JSBSim loaded the files without a warning
+    (True, [])
     """
 
     fdm: FGFDMExec
@@ -208,6 +227,24 @@ def load(export, root_dir, dt_s: float = 0.001) -> Flight:
     Returns
     -------
     Flight
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import tempfile
+    >>> from spaceplane.errors import SpaceplaneError
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> try:
+    ...     load(ex, root)                                      # nothing written there yet
+    ... except SpaceplaneError as exc:
+    ...     str(exc).endswith("no aircraft/nal-spaceplane/nal-spaceplane.xml (write the export first)")
+    True
+    >>> _ = write_export(ex, root)
+    >>> flight = load(ex, root, dt_s=0.002)
+    >>> flight.fdm.get_delta_t(), flight.warnings()             # the step set before the model was built
+    (0.002, [])
     """
     js = _require()
     root = Path(root_dir)
@@ -243,6 +280,21 @@ def start(flight: Flight, dt_s: float | None = None, initial: dict | None = None
         export's :meth:`~spaceplane.interop.jsbsim_export.JSBSimExport.initial_conditions` (JSBSim
         applies each to the state the ones before it left: position before attitude, attitude
         before the body velocities).
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import math, tempfile
+    >>> from spaceplane.interop.jsbsim_export import FT, build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> fdm = start(load(ex, root)).fdm
+    >>> fc = ex.reference                                       # Table A.1 at Mach 4: 1310 m/s, alpha 2.85 deg, 17840 m
+    >>> bool(math.isclose(fdm["velocities/vt-fps"] * FT, fc.V_mps, rel_tol=1e-12)), round(fdm["aero/alpha-deg"], 9)
+    (True, 2.85)
+    >>> round(fdm["position/h-sl-meters"], 6), fdm["simulation/integrator/rate/rotational"] == ADAMS_BASHFORTH_4
+    (17840.0, True)
     """
     fdm = flight.fdm
     if dt_s is not None and not math.isclose(dt_s, fdm.get_delta_t(), rel_tol=1e-12):
@@ -304,6 +356,20 @@ def fly(flight: Flight, duration_s: float, controls=None, record_every: int = 1,
     -------
     dict
         :data:`HISTORY_KEYS` (and the keys of ``extra``) -> ndarray.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import tempfile
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> h = fly(start(load(ex, root)), 0.5, record_every=10)    # 500 steps of 1 ms, every tenth kept
+    >>> tuple(h) == HISTORY_KEYS, len(h["time_s"]), round(float(h["time_s"][-1]), 9)
+    (True, 51, 0.5)
+    >>> float(h["thrust_N"][-1]) == ex.reference.thrust_N, float(h["beta_deg"].max())   # reference thrust; no sideslip
+    (True, 0.0)
     """
     fdm = flight.fdm
     dt = fdm.get_delta_t()
@@ -344,6 +410,12 @@ def doublet(amplitude_rad: float, start_s: float = 1.0, width_s: float = 1.0):
     -------
     callable
         ``t -> value``.
+
+    Examples
+    --------
+    >>> d = doublet(0.01, start_s=1.0, width_s=0.5)
+    >>> [d(t) for t in (0.9, 1.0, 1.49, 1.5, 1.99, 2.0)]        # + then - the amplitude, half a second each
+    [0.0, 0.01, 0.01, -0.01, -0.01, 0.0]
     """
 
     def value(t):
@@ -365,6 +437,23 @@ def trim(flight: Flight) -> dict:
     Parameters
     ----------
     flight : Flight
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import math, tempfile
+    >>> from spaceplane.interop.jsbsim_export import FT, build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> flight = start(load(ex, root))
+    >>> accel = linearise(flight).drift["Vt"] * FT              # the reference point accelerates: dV/dt [m/s^2]
+    >>> t = trim(flight)                                        # steady flight at the same V, h and flight-path angle
+    >>> round(t["V_mps"], 6), round(t["h_m"], 3), round(t["theta_deg"] - t["alpha_deg"], 9)
+    (1310.0, 17840.0, 3.1)
+    >>> fc = ex.reference                                       # less thrust by about m dV/dt: to 2 %
+    >>> bool(abs((fc.thrust_N - t["thrust_N"]) / (fc.mass_kg * accel) - 1) < 0.02)
+    True
     """
     js = _require()
     fdm = flight.fdm
@@ -398,6 +487,21 @@ class JSBSimLinearisation:
     drift : dict
         JSBSim's dVt/dt [ft/s^2], d(alpha)/dt and d(beta)/dt [rad/s] at x0, which the conversion
         to u = V cos(alpha) cos(beta) needs away from an equilibrium.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> lin = linearise(start(load(ex, root)))
+    >>> lin.A.shape, lin.state_names[:4], lin.paper.state_names == STATE_NAMES   # JSBSim's 12 states, ours 8
+    ((12, 12), ('Vt', 'Alpha', 'Theta', 'Q'), True)
+    >>> bool(np.allclose(np.sort_complex(lin.eigenvalues()), np.sort_complex(np.linalg.eigvals(lin.A))))
+    True
     """
 
     A: np.ndarray
@@ -462,6 +566,23 @@ def in_our_states(A, B, state_names, input_names, x0, drift, ours, export):
     the drift f0 = (dVt/dt, d(alpha)/dt, d(beta)/dt)) is zero only at an equilibrium: at the NAL's
     Mach 4 point, which accelerates at 6.5 m/s^2 with d(alpha)/dt = 5.6e-4 rad/s, it is -1.06 m/s^2
     per rad in the u row's alpha column, 80 % of that entry.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import math, tempfile
+    >>> import numpy as np
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()
+    >>> _ = write_export(ex, root)
+    >>> lin = linearise(start(load(ex, root)))
+    >>> A, B = in_our_states(lin.A, lin.B, lin.state_names, lin.input_names, lin.x0, lin.drift, STATE_NAMES, ex)
+    >>> bool(np.array_equal(A, lin.paper.A))                    # what linearise converts
+    True
+    >>> q, de = lin.state_names.index("Q"), lin.input_names.index("DeCmd")   # a normalised command to radians
+    >>> bool(math.isclose(B[STATE_NAMES.index("q"), 0], lin.B[q, de] / math.radians(ex.actuators["elevator"].position_limit_deg)))
+    True
     """
     ours = tuple(ours)
     jsb = tuple(JSBSIM_STATES[s] for s in ours)
@@ -520,6 +641,20 @@ def linearise(flight: Flight) -> JSBSimLinearisation:
     the altitude column of the alpha row is missing altogether (its state-space ``run`` stops after
     one frame when only Alt moved); and theta-dot, Phi-dot are Euler-angle rates relative to the
     Earth, without the local horizon's turning at V/r.
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from spaceplane.interop.jsbsim_export import build_export, write_export
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex, root = build_export(load_vehicle(), 4.0), tempfile.mkdtemp()   # with the step-1 SAS
+    >>> _ = write_export(ex, root)
+    >>> roots = np.linalg.eigvals(linearise(start(load(ex, root))).paper.A)
+    >>> goals = [-0.5 + 1.25j, -1.0, -0.01]                    # step 1's dutch roll, roll and spiral at Mach 4
+    >>> [bool(np.min(np.abs(roots - g)) < 0.01 * abs(g)) for g in goals]   # JSBSim's closed loop has them, to 1 %
+    [True, True, True]
     """
     js = _require()
     drift = _drift(flight.fdm)

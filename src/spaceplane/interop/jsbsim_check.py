@@ -133,6 +133,20 @@ class CrossCheck:
         Reference Mach number.
     options : dict
         What was flown (model options, step, input amplitudes and times).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.array([0.0, 1.0])
+    >>> jsb = {k: np.zeros(2) for k in ERROR_KEYS} | {"time_s": t, "V_mps": np.array([1000.0, 1000.0])}
+    >>> ours = {k: np.zeros(2) for k in ERROR_KEYS} | {"time_s": t, "V_mps": np.array([1000.0, 1002.0]),
+    ...                                                 "alpha_deg": np.array([0.0, 0.01])}
+    >>> c = CrossCheck(ours, jsb, {k: ours[k] - jsb[k] for k in ours if k != "time_s"}, 4.0)
+    >>> e = c.max_errors()
+    >>> e["alpha_deg"], round(e["V_percent"], 12)                # 2 m/s of 1000 m/s: 0.2 %
+    (0.01, 0.2)
+    >>> c.max_errors(until_s=0.5)["V_percent"]                  # only the first record
+    0.0
     """
 
     ours: dict
@@ -178,6 +192,13 @@ def doublet_inputs(elevator_deg=0.5, rudder_deg=0.5, *, elevator_start_s=1.0, ru
     -------
     callable
         ``t -> {"elevator": rad, "rudder": rad}`` (the form :func:`spaceplane.interop.jsbsim.fly` takes).
+
+    Examples
+    --------
+    >>> import math
+    >>> f = doublet_inputs(elevator_deg=0.5, rudder_deg=1.0)    # elevator from 1 s, rudder from 3 s, 1 s each way
+    >>> [round(math.degrees(f(t)["elevator"]), 9) for t in (0.5, 1.5, 2.5)], round(math.degrees(f(3.5)["rudder"]), 9)
+    ([0.0, 0.5, -0.5], 1.0)
     """
     de = J.doublet(math.radians(elevator_deg), elevator_start_s, width_s)
     dr = J.doublet(math.radians(rudder_deg), rudder_start_s, width_s)
@@ -200,6 +221,21 @@ def our_histories(model, t, X, surfaces_rad, launch=None) -> dict:
         Over the rotating Earth: the Euler angles relative to the geodetic north-east-down axes,
         ``h_m`` the air data's altitude (JSBSim's ``h-sl``), and ``latitude_deg``, ``longitude_deg``
         added (:func:`cross_check`'s ``earth="wgs84"``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.dynamics.sixdof import sixdof_model
+    >>> from spaceplane.reference.table import condition_from_table
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> fc = condition_from_table(v, 4.0)
+    >>> model = sixdof_model(v, fc, **MATCHED)
+    >>> h = our_histories(model, np.array([0.0]), model.reference_state()[None], np.zeros((1, 3)))
+    >>> round(float(h["alpha_deg"][0]), 9), round(float(h["V_mps"][0]), 9), round(float(h["mach"][0]), 9)   # the reference
+    (2.85, 1310.0, 4.0)
+    >>> bool(np.isclose(h["dynamic_pressure_Pa"][0], fc.dynamic_pressure_Pa)), float(h["thrust_N"][0]) == fc.thrust_N
+    (True, True)
     """
     u, v, w = X[:, rb.I_U], X[:, rb.I_V], X[:, rb.I_W]
     V = np.sqrt(u * u + v * v + w * w)
@@ -430,6 +466,19 @@ def earth_fixed(launch, X):
     -------
     r_e : ndarray, shape (n, 3)
     C_eb : ndarray, shape (n, 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.simulation.sixdof_ascent import initial_state, prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> setup = prepare_sixdof(load_vehicle(), earth="wgs84")   # from (0, 0), heading east
+    >>> x0 = initial_state(setup)
+    >>> r_e, C_eb = earth_fixed(setup.launch, x0)
+    >>> bool(np.allclose(r_e[0], [setup.launch.planet.radius_m + x0[rb.I_H], 0.0, 0.0]))   # above (0, 0), along x
+    True
+    >>> bool(np.allclose(C_eb[0] @ C_eb[0].T, np.eye(3), atol=1e-15))   # a rotation
+    True
     """
     X = np.atleast_2d(X)
     a = launch.planet.radius_m
@@ -489,6 +538,16 @@ def sea_level_radius(planet, lat_gc):
         The ellipsoid (equatorial radius a, flattening f; b = a (1 - f)).
     lat_gc : float or ndarray
         Geocentric latitude [rad].
+
+    Examples
+    --------
+    >>> import math
+    >>> from spaceplane.environment.planet import get_planet
+    >>> p = get_planet("wgs84")
+    >>> float(sea_level_radius(p, 0.0)), round(float(sea_level_radius(p, math.pi / 2)), 6)   # a at the equator, b at the pole
+    (6378137.0, 6356752.314245)
+    >>> bool(math.isclose(sea_level_radius(p, math.pi / 2), p.radius_m * (1 - p.flattening)))
+    True
     """
     e2 = planet.flattening * (2.0 - planet.flattening)
     return planet.radius_m * math.sqrt(1.0 - e2) / np.sqrt(1.0 - e2 * np.cos(lat_gc) ** 2)
@@ -508,6 +567,19 @@ def jsbsim_initial_state(launch, x0) -> dict:
     launch : LaunchSite
     x0 : ndarray, shape (n_state,)
         Our state (:data:`spaceplane.kernels.rigidbody.STATE_NAMES`).
+
+    Examples
+    --------
+    >>> import math
+    >>> from spaceplane.simulation.sixdof_ascent import initial_state, prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> setup = prepare_sixdof(load_vehicle(), earth="wgs84")   # from (0, 0), heading east, zero inertial rates
+    >>> ic = jsbsim_initial_state(setup.launch, initial_state(setup))
+    >>> ic["ic/lat-gc-rad"], ic["ic/long-gc-rad"], ic["ic/psi-true-rad"] == math.pi / 2
+    (0.0, 0.0, True)
+    >>> rates = math.hypot(ic["ic/p-rad_sec"], ic["ic/q-rad_sec"], ic["ic/r-rad_sec"])   # relative to the Earth
+    >>> bool(math.isclose(rates, setup.launch.planet.omega_rad_s))   # the Earth's rotation, come off
+    True
     """
     planet = launch.planet
     r_e, C_eb = earth_fixed(launch, x0[None])
@@ -619,6 +691,17 @@ def cross_check_closed_loop(
     -------
     CrossCheck
         ``ours`` from the closed-loop kernel's records (no heading: ``psi_deg`` is NaN).
+
+    Examples
+    --------
+    >>> import pytest; _ = pytest.importorskip("jsbsim")      # the jsbsim extra
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> c = cross_check_closed_loop(load_vehicle(), 4.0, 2.0)   # step-1 SAS, the elevator doublet at 1 s
+    >>> e = c.max_errors()
+    >>> e["alpha_deg"] < 1e-3, e["q_degps"] < 1e-2, e["V_percent"] < 1e-4   # [deg], [deg/s], [%]: the same flight
+    (True, True, True)
+    >>> e["beta_deg"], e["p_degps"], e["r_degps"]               # before the rudder doublet at 3 s: symmetric
+    (0.0, 0.0, 0.0)
     """
     if gains not in ("step1", "step2"):
         raise SpaceplaneError(f"gains must be step1 or step2 for the closed loop, not {gains!r}")

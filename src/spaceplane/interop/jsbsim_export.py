@@ -219,6 +219,18 @@ class JSBSimExport:
         the 6-DOF closed-loop kernel with a held alpha).
     source : str
         Provenance line written into the file header.
+
+    Examples
+    --------
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex = build_export(load_vehicle(), 4.0)
+    >>> ex.script_name, ex.initialize_name, ex.gains_label
+    ('nal-spaceplane_mach4.xml', 'nal-spaceplane_ic_mach4', 'step1')
+    >>> ic = ex.initial_conditions()                            # JSBSim's English units
+    >>> round(ic["ic/vt-fps"] * 0.3048, 9), round(ic["ic/h-sl-ft"] * 0.3048, 6)
+    (1310.0, 17840.0)
+    >>> bool(abs(ex.gm_m3ps2 / (9.80665 * ex.planet_radius_m**2) - 1) < 1e-12)   # mu = g0 R^2
+    True
     """
 
     aircraft_id: str
@@ -842,14 +854,30 @@ def _planet(parent, ex: JSBSimExport):
 
 
 def engine_xml() -> str:
-    """A rocket engine that never fires (FGLinearization needs an engine; the thrust is external)."""
+    """A rocket engine that never fires (FGLinearization needs an engine; the thrust is external).
+
+    Examples
+    --------
+    >>> import xml.etree.ElementTree as ET
+    >>> root = ET.fromstring(engine_xml())
+    >>> root.tag, root.get("name"), root.findtext("isp")        # the thrust is external: this engine never fires
+    ('rocket_engine', 'spaceplane_zero_thrust', '1')
+    """
     root = ET.Element("rocket_engine", {"name": "spaceplane_zero_thrust"})
     _sub(root, "isp", "1")
     return _serialise(root)
 
 
 def nozzle_xml() -> str:
-    """The zero-thrust engine's nozzle."""
+    """The zero-thrust engine's nozzle.
+
+    Examples
+    --------
+    >>> import xml.etree.ElementTree as ET
+    >>> area = ET.fromstring(nozzle_xml()).find("area")
+    >>> area.text, area.get("unit")
+    ('1', 'FT2')
+    """
     root = ET.Element("nozzle", {"name": "spaceplane_zero_nozzle"})
     _sub(root, "area", "1", unit="FT2")
     return _serialise(root)
@@ -878,6 +906,18 @@ def initialize_xml(ex: JSBSimExport) -> str:
     Parameters
     ----------
     ex : JSBSimExport
+
+    Examples
+    --------
+    >>> import math
+    >>> import xml.etree.ElementTree as ET
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> ex = build_export(load_vehicle(), 4.0)
+    >>> root = ET.fromstring(initialize_xml(ex))
+    >>> root.get("name") == ex.initialize_name, round(float(root.findtext("altitude")) * 0.3048, 6)   # ft
+    (True, 17840.0)
+    >>> round(float(root.findtext("vt")) * 0.3048, 6), math.isclose(float(root.findtext("alpha")), ex.reference.alpha_rad)
+    (1310.0, True)
     """
     fc = ex.reference
     lat, lon, az = ex.launch_deg
