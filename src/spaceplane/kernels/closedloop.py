@@ -972,10 +972,19 @@ def simulate_batch(
 
     Examples
     --------
-    >>> import inspect
-    >>> same = list(inspect.signature(simulate_serial.py_func).parameters)
-    >>> list(inspect.signature(simulate_batch).parameters) == same      # the serial kernel's arguments, in order
-    True
+    >>> import numpy as np
+    >>> from unittest import mock
+    >>> from spaceplane.kernels import closedloop
+    >>> from spaceplane.simulation.sixdof_ascent import fly_reference_point, prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> with mock.patch.object(closedloop, "simulate_batch", wraps=simulate_batch) as batch:   # its arguments
+    ...     _ = fly_reference_point(prepare_sixdof(v).model, v, np.zeros(6), np.zeros((100, 3)), 0.004)
+    >>> args = batch.call_args.args
+    >>> summary, history, n_rec, demand = simulate_batch(*args)
+    >>> serial = simulate_serial(*args)                         # one thread, no chunks: the same run
+    >>> bool(np.array_equal(summary, serial[0])), bool(np.array_equal(history, serial[1])), int(n_rec[0])
+    (True, True, 100)
     """
     args = (
         x0,
