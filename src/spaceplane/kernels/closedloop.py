@@ -1080,6 +1080,22 @@ def simulate_batch(
     Returns
     -------
     summary, history, n_rec, demand : as :func:`simulate_serial`
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from unittest import mock
+    >>> from spaceplane.kernels import closedloop
+    >>> from spaceplane.simulation.sixdof_ascent import fly_reference_point, prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> with mock.patch.object(closedloop, "simulate_batch", wraps=simulate_batch) as batch:   # its arguments
+    ...     _ = fly_reference_point(prepare_sixdof(v).model, v, np.zeros(6), np.zeros((100, 3)), 0.004)
+    >>> args = batch.call_args.args
+    >>> summary, history, n_rec, demand = simulate_batch(*args)
+    >>> serial = simulate_serial(*args)                         # one thread, no chunks: the same run
+    >>> bool(np.array_equal(summary, serial[0])), bool(np.array_equal(history, serial[1])), int(n_rec[0])
+    (True, True, 100)
     """
     args = (
         x0,
@@ -1139,6 +1155,13 @@ def map_on_threads(fn, items) -> list:
     fn : callable
         Called once per item, results returned in the order of ``items``.
     items : iterable
+
+    Examples
+    --------
+    >>> map_on_threads(lambda k: k * k, range(6))               # in the order of the items, whatever the threads
+    [0, 1, 4, 9, 16, 25]
+    >>> map_on_threads(len, [])
+    []
     """
     items = list(items)
     n_threads = max(1, min(get_num_threads(), len(items)))
