@@ -143,3 +143,19 @@ def test_every_figure_has_its_data_beside_it(aircraft_report):
     for src in images:
         csv_path = src.removesuffix(".png") + ".csv"
         assert f'href="{csv_path}"' in html and (out / csv_path).stat().st_size > 30, src
+
+
+def test_a_longitudinal_only_vehicle_gets_its_report_without_lateral_results(tmp_path):
+    """The winged cone (Wang & Stengel 2000) has no lateral derivatives: its report names the lateral
+    axis absent once in the modes and design sections instead of drawing kinematic zeros or failing."""
+    v = load_vehicle("winged-cone")
+    assert "lateral" in v.absent_axes("clean")
+    summary = build_report(v, tmp_path / "r", quick=True)
+    html = (tmp_path / "r" / "index.html").read_text()
+    text = _text(html)
+    assert 'id="modes"' in html and 'id="design"' in html
+    assert "No lateral modes" in text and "no lateral axis" in text
+    assert not (tmp_path / "r" / "figures" / "fig7b.png").exists() and "Fig. 10" not in text
+    assert "LCDP (1)" not in text and "K3 (2)" not in text  # no lateral columns
+    assert "'acceptable' contours" not in text  # its step-2 region is its own, not the paper's
+    assert summary["cells"]["reproduced"] == 0 and not any(w in text for w in PAPER_WORDING)

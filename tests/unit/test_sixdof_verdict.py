@@ -99,3 +99,20 @@ def test_runs_lost_before_high_mach_qualify_the_answer_without_deciding_it():
 def test_no_run_reaching_high_mach_is_not_sufficient():
     v = yaw_verdict(_stats(top_mach=4.0, lost=1.0), 5.75)
     assert not v["sufficient"] and v["unreached"] == [("step2", "severe")]
+
+
+def test_a_rudder_never_commanded_still_reaches_high_mach(nal):
+    """Without gusts over the non-rotating Earth the symmetric ascent never commands the rudder: its
+    envelope is zero (not 'no run there') in every bin the runs fly through, and the verdict is the
+    criteria's, not 'no run reaches high Mach'."""
+    from spaceplane.simulation.sixdof_ascent import prepare_sixdof
+    from spaceplane.simulation.yaw_axis import campaign_statistics
+
+    setup = prepare_sixdof(nal, gains="step1", turbulence="none")
+    stats = campaign_statistics({("step1", "none"): setup}, 1, 0)
+    case = stats["cases"][("step1", "none")]
+    peak = np.asarray(case["envelope"]["rudder"][2])
+    flown = stats["mach"] - 0.5 * (stats["mach"][1] - stats["mach"][0]) <= setup.base.mach_final
+    assert np.all(peak[flown] == 0.0) and not np.any(np.isnan(peak[flown]))
+    vd = yaw_verdict(stats, high_mach(stats))
+    assert vd["sufficient"] and not vd["unreached"] and vd["rudder"]["peak_ratio"] == 0.0

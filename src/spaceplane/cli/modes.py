@@ -5,14 +5,13 @@ import click
 from spaceplane.cli._common import json_option, mach_option, out_option, print_line, print_table, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.cli.options import flatten
-from spaceplane.dynamics.modes import analyse_modes, default_machs, mode_map
+from spaceplane.dynamics.modes import LATERAL_MODES, analyse_modes, default_machs, mode_map
 from spaceplane.formatting import format_number as fmt
 from spaceplane.io.atomic import atomic_directory
 from spaceplane.io.serialize import dumps
 from spaceplane.vehicles import load_vehicle
-from spaceplane.vehicles.model import DERIVATIVE_NAMES
 
-__all__ = ["command", "LATERAL_MODES"]
+__all__ = ["command"]
 
 
 @click.command("modes")
@@ -147,20 +146,11 @@ def _write(vehicle, points, config, reference, gravity, out_dir, states="paper",
                 (mdir / f"{stem}_{part}_B.csv").write_text(model.to_csv("B"), encoding="utf-8")
 
 
-LATERAL_MODES = ("dutch_roll", "roll", "spiral")
-
-
 def _absent_modes(vehicle, config) -> dict:
     """Modes the vehicle file cannot describe, with the reason: the lateral ones of a longitudinal-only
-    vehicle (no non-zero C_Y, C_l, C_n derivative), whose lateral roots are only kinematics."""
-    import numpy as np
-
-    table = vehicle.derivative_table(config)
-    lateral = [n for n in DERIVATIVE_NAMES if n.startswith(("CY_", "Cl_", "Cn_")) and n in table]
-    if any(np.any(np.asarray(table[n]) != 0) for n in lateral):
-        return {}
-    why = f"derivative table '{config}' has no lateral derivatives (C_Y, C_l, C_n)"
-    return dict.fromkeys(LATERAL_MODES, why)
+    vehicle (:meth:`~spaceplane.vehicles.model.Vehicle.absent_axes`), whose lateral roots are only kinematics."""
+    why = vehicle.absent_axes(config).get("lateral")
+    return dict.fromkeys(LATERAL_MODES, why) if why else {}
 
 
 def _point_dict(point, absent) -> dict:

@@ -1093,7 +1093,7 @@ def simulate_batch(
     ...     _ = fly_reference_point(prepare_sixdof(v).model, v, np.zeros(6), np.zeros((100, 3)), 0.004)
     >>> args = batch.call_args.args
     >>> summary, history, n_rec, demand = simulate_batch(*args)
-    >>> serial = simulate_serial(*args)                         # one thread, no chunks: the same run
+    >>> serial = run_serial(*args)                              # one thread, no chunks: the same run
     >>> bool(np.array_equal(summary, serial[0])), bool(np.array_equal(history, serial[1])), int(n_rec[0])
     (True, True, 100)
     """

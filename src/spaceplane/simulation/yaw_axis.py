@@ -120,7 +120,13 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
         rngs = [np.random.default_rng(seed + i) for i in range(runs)]
         summ, _, _, demand = run_batch_sixdof(setup, rngs, record=False)
         saturated_bins = demand[:, :, 3:6] > 0.5  # (runs, bins, surface): at a limit in that bin
-        demand = np.where(demand[:, :, :3] > 0, demand[:, :, :3], np.nan)
+        # a bin a run flew through (its Mach from the start to where it stopped) holds its largest
+        # command, zero included; the bins beyond are NaN (not a command of zero)
+        lo, width, n_bins = setup.demand_bins
+        edges = lo + width * np.arange(n_bins)
+        start, stop = float(setup.base.initial.mach), summ[:, col["final_mach"]]
+        flown = (edges[None, :] <= stop[:, None]) & (edges[None, :] + width > start)
+        demand = np.where(flown[:, :, None], demand[:, :, :3], np.nan)
         sat = {s: summ[:, col[f"saturated_{s}"]] for s in SURFACES}
         completed = summ[:, col["completed"]] > 0.5
         lost = loss_statistics(summ[:, col["final_mach"]], summ[:, col["lost_cause"]])

@@ -13,21 +13,26 @@ from spaceplane.report.builder import Section
 from spaceplane.report.html import ON_AXIS, column_formatter, comparison_html, esc, figure, fmt, fmt_root, table
 from spaceplane.verification.design import compare_design
 
-__all__ = ["TITLE", "NARRATIVE", "LON_COLS", "LAT_COLS", "step1_points", "answer", "build"]
+__all__ = [
+    "TITLE",
+    "NARRATIVE",
+    "PAPER_REGION_TEXT",
+    "LON_COLS",
+    "LAT_COLS",
+    "region_text",
+    "step1_points",
+    "answer",
+    "build",
+]
 
 TITLE = "Stability augmentation: output feedback, handling-quality regions, sensitivities (§5, Figs. 8-12)"
 
 NARRATIVE = (
     "Feedback (eqs 22, 26, 27): Δδe = K1 Δα + K2 Δq; Δδa = K3 Δp + K4 ΔΦ; Δδr = K5 Δβ + K6 Δr. Gain units: K1, K4, "
     "K5 in deg/deg (= rad/rad), K2, K3, K6 in s. Step 1 assigns the short period to {sp} (one input: "
-    "the condition det(I − F(λI − A)⁻¹B) = 0 is linear in K1, K2 and solved exactly) and the lateral poles to "
-    "{lat} (four bilinear conditions; all complex solutions are sought by "
-    "Newton's method from seeded random starts with continuation in Mach, and the count is checked against the "
-    "Bezout bound 6; the real ones are listed and the smallest norm is used). Step 2 minimises ‖K‖² with the "
+    "the condition det(I − F(λI − A)⁻¹B) = 0 is linear in K1, K2 and solved exactly){lat}. Step 2 minimises ‖K‖² with the "
     "region's modes inside the region (SLSQP with smooth constraints on each mode's quadratic factor, gradients "
-    "from eq 24), the phugoid free as in the paper; the region is the reconstruction of the paper's 'acceptable' "
-    "contours (short period Re ≤ −0.625, ω0 ≥ 1.25; dutch roll Re ≤ −0.125, ω0 ≥ 0.70; roll T ≤ 3 s; spiral "
-    "≤ 0), since its Fig. 7 contours are not in the text. The problem has local minima: the optimum reached from "
+    "from eq 24), the phugoid free as in the paper; {region}. The problem has local minima: the optimum reached from "
     "the step-1 gains (along the paper's penalty cost, as its MINF1) and the best one found (several starts) are "
     "both reported; at Mach 10 the boundary between the two basins passes close to the descent from the step-1 "
     "gains, so which one 'the optimum from step 1' is depends on the descent (ours: penalty weight 100, BFGS to "
@@ -45,7 +50,7 @@ def _run(ctx, step):
     reference = ctx.conditions
     lo, hi = reference.mach_range
     machs = [m for m in default_machs(vehicle) if lo - 1e-12 <= m <= hi + 1e-12]
-    return design_points(vehicle, machs, step=step, region="paper", reference=reference)
+    return design_points(vehicle, machs, step=step, reference=reference)  # step 2 in the vehicle's own region
 
 
 def step1_points(ctx):
@@ -68,9 +73,44 @@ def step1_points(ctx):
     return ctx.cached("design:step1", lambda: _run(ctx, 1))
 
 
+def _lateral_roots(point) -> str:
+    """'dutch roll ..., roll ..., spiral ...' of a design point's lateral modes."""
+    lat = point.lateral.modes
+    return f"dutch roll {_root(lat['dutch_roll'])}, roll {_root(lat['roll'])}, spiral {_root(lat['spiral'])}"
+
+
+#: The step-2 region sentence of the paper's reconstructed region (the vehicle file's ``[design]`` says which).
+PAPER_REGION_TEXT = (
+    "the region is the reconstruction of the paper's 'acceptable' contours (short period Re ≤ −0.625, ω0 ≥ 1.25; "
+    "dutch roll Re ≤ −0.125, ω0 ≥ 0.70; roll T ≤ 3 s; spiral ≤ 0), since its Fig. 7 contours are not in the text"
+)
+
+
+def region_text(vehicle) -> str:
+    """The narrative's sentence on the step-2 region: the vehicle's own (its file's ``[design]``, else
+    MIL-F-8785C at its class, category and level).
+
+    Examples
+    --------
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> region_text(load_vehicle()) == PAPER_REGION_TEXT         # the NAL file asks for the paper's region
+    True
+    >>> region_text(load_vehicle("navion"))
+    "the region is the vehicle's own: MIL-F-8785C level 1, class I, category B"
+    """
+    from spaceplane.control.goals import design_basis
+    from spaceplane.control.regions import get_region
+
+    basis = design_basis(vehicle)
+    if basis.region == "paper":
+        return PAPER_REGION_TEXT
+    region = get_region(basis.region, cls=basis.hq_class, category=basis.category)
+    return f"the region is the vehicle's own: {region.source or region.name}"
+
+
 def _points(ctx):
     step1 = step1_points(ctx)
-    step2 = ctx.cached("design:step2:paper", lambda: _run(ctx, 2))
+    step2 = ctx.cached("design:step2", lambda: _run(ctx, 2))
     return step1, step2, ctx.conditions
 
 
@@ -83,7 +123,7 @@ def _root(roots):
 
 def _unstable_modes(point) -> list:
     """Closed-loop modes of a design point with a root right of the axis (beyond rounding)."""
-    modes = {**point.longitudinal.modes, **point.lateral.modes}
+    modes = {**point.longitudinal.modes, **(point.lateral.modes if point.lateral is not None else {})}
     return [m for m, roots in modes.items() if any(z.real >= ON_AXIS for z in roots)]
 
 
@@ -96,11 +136,12 @@ def _design_line(name, points) -> str:
         verdict = "closed loop unstable: " + "; ".join(
             f"Mach {m:g} ({', '.join(b).replace('_', ' ')})" for m, b in unstable.items()
         )
-    norms = [p.lateral.norm for p in points]
+    axis, key = ("lateral", "K_lat") if points[0].lateral is not None else ("longitudinal", "K_lon")
+    norms = [getattr(p, axis).norm for p in points]
     size = fmt(norms[0], 3) if len(norms) == 1 else f"{fmt(min(norms), 3)}–{fmt(max(norms), 3)}"
     where = "at every Mach number" if len(points) > 1 else f"at Mach {points[0].mach:g}"
     verdict = verdict.replace("at every Mach number", where)
-    return f"<li><b>{name}</b>: {verdict}; lateral gain norm ‖K_lat‖ {size} (deg/deg and s)</li>"
+    return f"<li><b>{name}</b>: {verdict}; {axis} gain norm ‖{key}‖ {size} (deg/deg and s)</li>"
 
 
 def answer(step1, step2) -> tuple:
@@ -126,17 +167,16 @@ def answer(step1, step2) -> tuple:
     2
     """
     p = step1[0]
-    sp = p.longitudinal.modes["short_period"][0]
-    goals = (
-        f"short period {fmt(sp.real)} ± {fmt(abs(sp.imag))}i, dutch roll "
-        f"{_root(p.lateral.modes['dutch_roll'])}, roll {_root(p.lateral.modes['roll'])}, spiral "
-        f"{_root(p.lateral.modes['spiral'])} [1/s]"
+    goals = f"short period {_root(p.longitudinal.modes['short_period'])}" + (
+        f", {_lateral_roots(p)} [1/s]" if p.lateral is not None else " [1/s] (no lateral axis)"
     )
     lines = [
         _design_line("Step 1 (pole assignment)", step1),
         _design_line("Step 2 (minimum norm in the region)", step2),
     ]
-    open_loop = [q.mach for q in step2 if not np.any(q.lateral.gains) and not np.any(q.longitudinal.gains)]
+    open_loop = [
+        q.mach for q in step2 if (q.lateral is None or not np.any(q.lateral.gains)) and not np.any(q.longitudinal.gains)
+    ]
     infeasible = [q.mach for q in step2 if q.feasible and not all(q.feasible.values())]
     extra = []
     if open_loop:
@@ -158,6 +198,126 @@ def answer(step1, step2) -> tuple:
         + (f"<p>{esc('; '.join(extra))}.</p>" if extra else "")
     )
     return ("The two designs: do they stabilise the vehicle, and at what gains?", body)
+
+
+def _gain_table(step1, step2) -> str:
+    """The gains of both designs at each Mach number, with their norms and the lateral solution count."""
+    columns = []  # the numbers of each gain column, formatted alike
+    for p1, p2 in zip(step1, step2):
+        columns.append(
+            [
+                *p1.longitudinal.gains,
+                *p1.lateral.gains,
+                p1.lateral.norm,
+                *p2.longitudinal.gains,
+                *p2.lateral.gains,
+                p2.lateral.norm,
+                p2.from_step1[1].norm,
+            ]
+        )
+    formats = [column_formatter([row[j] for row in columns]) for j in range(len(columns[0]))] if columns else []
+    rows = []
+    for p1, values in zip(step1, columns):
+        text = [f(v) for f, v in zip(formats, values)]
+        rows.append(
+            [
+                f"{p1.mach:g}",
+                *text[:7],
+                f"{len(p1.lateral_solutions)} real / {p1.lateral_complex_solutions} (bound {p1.lateral_bound})",
+                *text[7:],
+            ]
+        )
+    return "<h3>Gains (K1, K4, K5 deg/deg; K2, K3, K6 s)</h3>" + table(
+        [
+            "Mach",
+            "K1",
+            "K2",
+            "K3",
+            "K4",
+            "K5",
+            "K6",
+            "‖K_lat‖",
+            "lateral solutions",
+            "K1 (2)",
+            "K2 (2)",
+            "K3 (2)",
+            "K4 (2)",
+            "K5 (2)",
+            "K6 (2)",
+            "‖K_lat‖ best (2)",
+            "‖K_lat‖ from step 1 (2)",
+        ],
+        rows,
+    )
+
+
+def _longitudinal_gain_table(step1, step2) -> str:
+    """The pitch gains K1, K2 of both designs at each Mach number (a vehicle without a lateral axis)."""
+    columns = [[*p1.longitudinal.gains, *p2.longitudinal.gains] for p1, p2 in zip(step1, step2)]
+    formats = [column_formatter([row[j] for row in columns]) for j in range(4)] if columns else []
+    rows = [[f"{p1.mach:g}", *(f(v) for f, v in zip(formats, values))] for p1, values in zip(step1, columns)]
+    return "<h3>Gains (K1 deg/deg, K2 s; no lateral axis)</h3>" + table(["Mach", "K1", "K2", "K1 (2)", "K2 (2)"], rows)
+
+
+_POLES_HEAD = (
+    "<h3>Closed-loop poles [1/s]{what}</h3><p>Roots within {on:g} 1/s of the imaginary axis are shown as 0 "
+    "(on the axis): neutral by structure, the rest is rounding.</p>"
+)
+
+
+def _pole_table(step1, step2) -> str:
+    """Closed-loop poles of both designs and the departure parameters at each Mach number."""
+    rows = []
+    for p1, p2 in zip(step1, step2):
+        f = p2.from_step1[1]
+        rows.append(
+            [
+                f"{p1.mach:g}",
+                _root(p1.longitudinal.modes["phugoid"]),
+                _root(p2.longitudinal.modes["short_period"]),
+                _root(p2.longitudinal.modes["phugoid"]),
+                _root(f.modes["dutch_roll"]),
+                _root(f.modes["roll"]),
+                _root(f.modes["spiral"]),
+                _root(p2.lateral.modes["dutch_roll"]),
+                _root(p2.lateral.modes["roll"]),
+                fmt(p1.lcdp_per_deg, 3),
+                fmt(p1.cn_beta_dyn_per_deg, 3),
+            ]
+        )
+    return _POLES_HEAD.format(what=" and departure parameters [1/deg]", on=ON_AXIS) + table(
+        [
+            "Mach",
+            "phugoid (1)",
+            "short period (2)",
+            "phugoid (2)",
+            "dutch roll (2, from step 1)",
+            "roll (2, from step 1)",
+            "spiral (2, from step 1)",
+            "dutch roll (2, best)",
+            "roll (2, best)",
+            "LCDP (1)",
+            "C_nβ,dyn (1)",
+        ],
+        rows,
+    )
+
+
+def _longitudinal_pole_table(step1, step2) -> str:
+    """Closed-loop longitudinal poles of both designs at each Mach number (no lateral axis)."""
+    rows = [
+        [
+            f"{p1.mach:g}",
+            _root(p1.longitudinal.modes["short_period"]),
+            _root(p1.longitudinal.modes["phugoid"]),
+            _root(p2.longitudinal.modes["short_period"]),
+            _root(p2.longitudinal.modes["phugoid"]),
+        ]
+        for p1, p2 in zip(step1, step2)
+    ]
+    return _POLES_HEAD.format(what="", on=ON_AXIS) + table(
+        ["Mach", "short period (1)", "phugoid (1)", "short period (2)", "phugoid (2)"], rows
+    )
 
 
 def build(ctx):
@@ -201,13 +361,20 @@ def build(ctx):
     fig10_machs = [m for m in (1.5, 7.1, 12.0) if machs[0] - 1e-9 <= m <= machs[-1] + 1e-9] or sorted(
         {machs[0], machs[-1]}
     )
-    study = ctx.cached("design:fig10", lambda: spiral_study(vehicle, fig10_machs, reference=reference))
     p0 = step1[0]
-    lat = (
-        f"dutch roll {_root(p0.lateral.modes['dutch_roll'])}, roll {_root(p0.lateral.modes['roll'])}, "
-        f"spiral {_root(p0.lateral.modes['spiral'])}"
+    lateral = p0.lateral is not None  # a longitudinal-only vehicle: K1, K2 and the longitudinal modes alone
+    study = (
+        ctx.cached("design:fig10", lambda: spiral_study(vehicle, fig10_machs, reference=reference)) if lateral else None
     )
-    parts = [f"<p>{esc(NARRATIVE.format(sp=_root(p0.longitudinal.modes['short_period']), lat=lat))}</p>"]
+    lat = (
+        f" and the lateral poles to {_lateral_roots(p0)} (four bilinear conditions; all complex solutions are "
+        "sought by Newton's method from seeded random starts with continuation in Mach, and the count is checked "
+        "against the Bezout bound 6; the real ones are listed and the smallest norm is used)"
+        if p0.lateral is not None
+        else "; the vehicle file has no lateral axis, so there are no lateral gains (K3 to K6)"
+    )
+    narrative = NARRATIVE.format(sp=_root(p0.longitudinal.modes["short_period"]), lat=lat, region=region_text(vehicle))
+    parts = [f"<p>{esc(narrative)}</p>"]
     curves = len(machs) > 1  # gains and deflections against Mach: for one Mach number the tables hold them
     if curves:
         parts.append(
@@ -222,13 +389,14 @@ def build(ctx):
                 "Fig. 9 Controlled elevator deflection per 1° short-period amplitude in α (eq 23)",
             )
         )
-    parts.append(
-        figure(
-            ctx.save_figure("fig10", plot_figure_10(study)),
-            "Fig. 10 LCDP vs C_nβ,dyn for six spiral-root assignments (dutch roll and roll at their goals)",
+    if study is not None:
+        parts.append(
+            figure(
+                ctx.save_figure("fig10", plot_figure_10(study)),
+                "Fig. 10 LCDP vs C_nβ,dyn for six spiral-root assignments (dutch roll and roll at their goals)",
+            )
         )
-    )
-    if curves:
+    if curves and lateral:
         parts.append(
             figure(
                 ctx.save_figure("fig11", plot_figure_11(step1, step2)),
@@ -242,13 +410,15 @@ def build(ctx):
                 "Fig. 12 Controlled rudder and aileron deflections per 1° dutch-roll amplitude in β",
             )
         )
-    else:
+    if not curves:
         rows = [
             [
                 name,
                 fmt(p.longitudinal.deflection_deg_per_deg.get("elevator", float("nan")), 3),
-                fmt(p.lateral.deflection_deg_per_deg.get("aileron", float("nan")), 3),
-                fmt(p.lateral.deflection_deg_per_deg.get("rudder", float("nan")), 3),
+                *(
+                    fmt(p.lateral.deflection_deg_per_deg.get(s, float("nan")), 3) if lateral else "–"
+                    for s in ("aileron", "rudder")
+                ),
             ]
             for name, p in (("step 1", step1[0]), ("step 2", step2[0]))
         ]
@@ -267,97 +437,11 @@ def build(ctx):
         )
     ctx.write_json("data/design_step1.json", {"points": [p.to_dict() for p in step1]})
     ctx.write_json("data/design_step2_paper.json", {"points": [p.to_dict() for p in step2]})
-    ctx.write_json("data/design_fig10.json", study.to_dict())
+    if study is not None:
+        ctx.write_json("data/design_fig10.json", study.to_dict())
 
-    columns = []  # the numbers of each gain column, formatted alike
-    for p1, p2 in zip(step1, step2):
-        columns.append(
-            [
-                *p1.longitudinal.gains,
-                *p1.lateral.gains,
-                p1.lateral.norm,
-                *p2.longitudinal.gains,
-                *p2.lateral.gains,
-                p2.lateral.norm,
-                p2.from_step1[1].norm,
-            ]
-        )
-    formats = [column_formatter([row[j] for row in columns]) for j in range(len(columns[0]))] if columns else []
-    rows = []
-    for p1, values in zip(step1, columns):
-        text = [f(v) for f, v in zip(formats, values)]
-        rows.append(
-            [
-                f"{p1.mach:g}",
-                *text[:7],
-                f"{len(p1.lateral_solutions)} real / {p1.lateral_complex_solutions} (bound {p1.lateral_bound})",
-                *text[7:],
-            ]
-        )
-    parts.append(
-        "<h3>Gains (K1, K4, K5 deg/deg; K2, K3, K6 s)</h3>"
-        + table(
-            [
-                "Mach",
-                "K1",
-                "K2",
-                "K3",
-                "K4",
-                "K5",
-                "K6",
-                "‖K_lat‖",
-                "lateral solutions",
-                "K1 (2)",
-                "K2 (2)",
-                "K3 (2)",
-                "K4 (2)",
-                "K5 (2)",
-                "K6 (2)",
-                "‖K_lat‖ best (2)",
-                "‖K_lat‖ from step 1 (2)",
-            ],
-            rows,
-        )
-    )
-    rows = []
-    for p1, p2 in zip(step1, step2):
-        f = p2.from_step1[1]
-        rows.append(
-            [
-                f"{p1.mach:g}",
-                _root(p1.longitudinal.modes["phugoid"]),
-                _root(p2.longitudinal.modes["short_period"]),
-                _root(p2.longitudinal.modes["phugoid"]),
-                _root(f.modes["dutch_roll"]),
-                _root(f.modes["roll"]),
-                _root(f.modes["spiral"]),
-                _root(p2.lateral.modes["dutch_roll"]),
-                _root(p2.lateral.modes["roll"]),
-                fmt(p1.lcdp_per_deg, 3),
-                fmt(p1.cn_beta_dyn_per_deg, 3),
-            ]
-        )
-    parts.append(
-        "<h3>Closed-loop poles [1/s] and departure parameters [1/deg]</h3><p>Roots within "
-        f"{ON_AXIS:g} 1/s of the imaginary axis are shown as 0 (on the axis): neutral by structure, the "
-        "rest is rounding.</p>"
-        + table(
-            [
-                "Mach",
-                "phugoid (1)",
-                "short period (2)",
-                "phugoid (2)",
-                "dutch roll (2, from step 1)",
-                "roll (2, from step 1)",
-                "spiral (2, from step 1)",
-                "dutch roll (2, best)",
-                "roll (2, best)",
-                "LCDP (1)",
-                "C_nβ,dyn (1)",
-            ],
-            rows,
-        )
-    )
+    parts.append(_gain_table(step1, step2) if lateral else _longitudinal_gain_table(step1, step2))
+    parts.append(_pole_table(step1, step2) if lateral else _longitudinal_pole_table(step1, step2))
 
     comparisons = []
     if ctx.has_paper:

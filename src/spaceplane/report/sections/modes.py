@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from spaceplane.control.regions import mil_region, paper_region
-from spaceplane.dynamics.modes import MODE_LABELS, MODE_NAMES, analyse_modes, default_machs, mode_map
+from spaceplane.dynamics.modes import LATERAL_MODES, MODE_LABELS, MODE_NAMES, analyse_modes, default_machs, mode_map
 from spaceplane.errors import SpaceplaneError
 from spaceplane.plots.modes import plot_figure_7a, plot_figure_7b, plot_mode_map
 from spaceplane.report.builder import Section
@@ -97,7 +97,8 @@ def design_goals(ctx):
         return {}
     p = step1[0]
     goals = {"short_period": p.longitudinal.modes["short_period"][0]}
-    goals.update({m: p.lateral.modes[m][0] for m in ("dutch_roll", "roll", "spiral")})
+    if p.lateral is not None:  # a longitudinal-only vehicle has no lateral goal
+        goals.update({m: p.lateral.modes[m][0] for m in LATERAL_MODES})
     return goals
 
 
@@ -221,36 +222,50 @@ def build(ctx):
             "paper's step-2 region, reconstructed); roll acceptable T ≤ 3 s and spiral λ ≤ 0 as stated "
             "in §5.3"
         )
-    parts.append(
-        figure(
-            ctx.save_figure(
-                "fig7b",
-                plot_figure_7b(
-                    clean,
-                    canard,
-                    desired=desired,
-                    acceptable=acceptable,
-                    desired_label="desired (MIL L1)",
-                    acceptable_label="acceptable",
-                    goals=goals,
-                ),
-            ),
-            "; ".join(cap_b),
-        )
-    )
+    absent = vehicle.absent_axes(main).get("lateral")  # a longitudinal-only file: no lateral modes to show
+    if absent:
+        parts.append(f"<p>No lateral modes (Fig. 7 (b) and the table's lateral columns): {esc(absent)}.</p>")
+    else:
+        parts.append(_figure_7b(ctx, clean, canard, cap_b, desired, acceptable, goals))
 
     # The unaugmented eigenvalue table.
-    rows = [[f"{p.mach:g}", p.config] + [_mode_text(p.modes[m]) for m in MODE_NAMES] for p in clean + canard]
+    shown = [m for m in MODE_NAMES if not (absent and m in LATERAL_MODES)]
+    rows = [[f"{p.mach:g}", p.config] + [_mode_text(p.modes[m]) for m in shown] for p in clean + canard]
     parts.append(
         "<h3>Unaugmented eigenvalues [1/s]</h3>"
-        + table(["Mach", "config"] + [MODE_LABELS[m] for m in MODE_NAMES], rows, left_columns=7)
+        + table(["Mach", "config"] + [MODE_LABELS[m] for m in shown], rows, left_columns=len(shown) + 2)
     )
     ctx.write_json("data/modes_unaugmented.json", {"points": [p.to_dict() for p in clean + canard]})
     for p in clean:
         for part, model in (("longitudinal", p.model.longitudinal()), ("lateral", p.model.lateral())):
+            if part == "lateral" and absent:
+                continue
             ctx.write_text(f"data/matrices/M{p.mach:g}_{p.config}_{part}_A.csv", model.to_csv("A"))
             ctx.write_text(f"data/matrices/M{p.mach:g}_{p.config}_{part}_B.csv", model.to_csv("B"))
+    return _rest(ctx, vehicle, main, clean, canard, parts)
 
+
+def _figure_7b(ctx, clean, canard, cap_b, desired, acceptable, goals) -> str:
+    """Fig. 7 (b): the lateral modes at the reference points."""
+    return figure(
+        ctx.save_figure(
+            "fig7b",
+            plot_figure_7b(
+                clean,
+                canard,
+                desired=desired,
+                acceptable=acceptable,
+                desired_label="desired (MIL L1)",
+                acceptable_label="acceptable",
+                goals=goals,
+            ),
+        ),
+        "; ".join(cap_b),
+    )
+
+
+def _rest(ctx, vehicle, main, clean, canard, parts):
+    """The section after the eigenvalue table: the notes, the mode map along the ascent, the comparisons."""
     geo_note = _vehicle_note(vehicle, main)
     if geo_note:
         parts.insert(1, f"<p>{esc(geo_note)}</p>")
