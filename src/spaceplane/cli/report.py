@@ -27,7 +27,7 @@ def command(vehicle, out_dir, seed, reference, as_json):
     """
     from rich.console import Console
 
-    from spaceplane.report.builder import compile_estimate_s
+    from spaceplane.report.builder import compile_estimate_s, start_section_process
 
     v = load_vehicle(vehicle)
     estimate = compile_estimate_s()
@@ -35,12 +35,21 @@ def command(vehicle, out_dir, seed, reference, as_json):
         click.echo(
             f"compiling the numba kernels, once: about {estimate:.0f} s (later runs load them from the cache)", err=True
         )
-    conditions = conditions_for(v, reference)
+    pool = start_section_process()  # its 6-DOF kernel compiles while the reference ascent flies here
+    try:
+        conditions = conditions_for(v, reference)
+    except BaseException:
+        if pool is not None:
+            pool.terminate()
+            pool.join()
+        raise
     con = Console(stderr=True)
     if not con.is_terminal:  # a log or a pipe: one plain line per step, no bar
-        summary = build_report(v, out_dir, reference=conditions, seed=seed, progress=_plain_progress())
+        summary = build_report(
+            v, out_dir, reference=conditions, seed=seed, progress=_plain_progress(), section_pool=pool
+        )
     else:
-        summary = _with_bar(con, v, out_dir, seed, conditions)
+        summary = _with_bar(con, v, out_dir, seed, conditions, pool)
     if as_json:
         echo_envelope(
             v,
@@ -72,7 +81,7 @@ def _plain_progress():
     return progress
 
 
-def _with_bar(con, v, out_dir, seed, conditions):
+def _with_bar(con, v, out_dir, seed, conditions, pool):
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(
@@ -83,4 +92,4 @@ def _with_bar(con, v, out_dir, seed, conditions):
         def progress(title, i, n):
             bar.update(task, description=title, total=n, completed=i)
 
-        return build_report(v, out_dir, reference=conditions, seed=seed, progress=progress)
+        return build_report(v, out_dir, reference=conditions, seed=seed, progress=progress, section_pool=pool)

@@ -34,6 +34,7 @@ __all__ = [
     "PARALLEL_SECTIONS",
     "FIRST_RUN_COMPILE_S",
     "compile_estimate_s",
+    "start_section_process",
     "build_report",
     "consistency_banner",
 ]
@@ -206,7 +207,7 @@ PARALLEL_SECTIONS = ("sixdof",)
 #: Wall time [s] of the first report's numba compiles on 2 cores: the cold report minus the warm one,
 #: as ``benchmarks/bench_report.py`` measures it (scaled to the idle machine by its load factor) and
 #: checks against this figure on each run.
-FIRST_RUN_COMPILE_S = 200.0
+FIRST_RUN_COMPILE_S = 75.0
 
 
 def compile_estimate_s() -> float | None:
@@ -291,14 +292,31 @@ def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
     return section, ctx.files, ctx.figures, time.perf_counter() - t0
 
 
-def _section_pool():
-    """A one-process pool for :data:`PARALLEL_SECTIONS` (its jobs run in the order given), or None on one core."""
+def start_section_process():
+    """Start the process that builds :data:`PARALLEL_SECTIONS` and have it compile their kernels.
+
+    A one-process pool (its jobs run in the order given), or None on one core. Its first job
+    compiles (or loads) the kernels of those sections (their modules' ``compile_kernels()``), so a
+    caller that starts it before preparing the report (the ``report`` command, before it flies the
+    reference ascent) has the 6-DOF kernel compiled meanwhile; :func:`build_report` takes it over
+    (``section_pool``) and closes it. A caller that does not hand it over terminates it.
+
+    Examples
+    --------
+    >>> pool = start_section_process()
+    >>> pool is None or pool.apply(sum, ([1, 2],)) == 3          # a process of its own (or none, on one core)
+    True
+    >>> if pool is not None:
+    ...     pool.terminate(); pool.join()
+    """
     import multiprocessing
     import os
 
     if _cores() < 2 or not PARALLEL_SECTIONS:
         return None
-    return multiprocessing.get_context("spawn").Pool(1, initializer=exit_with_parent, initargs=(os.getpid(),))
+    pool = multiprocessing.get_context("spawn").Pool(1, initializer=exit_with_parent, initargs=(os.getpid(),))
+    pool.apply_async(_compile_kernels, (PARALLEL_SECTIONS,))
+    return pool
 
 
 def _render(blob: bytes, path: str) -> dict:
@@ -331,6 +349,7 @@ def build_report(
     quick: bool = False,
     progress=None,
     render_workers=None,
+    section_pool=None,
 ) -> dict:
     """Run every report section on ``vehicle`` and write the report folder ``out_dir``.
 
@@ -358,6 +377,10 @@ def build_report(
         the first, at most 2; 0 draws them in this process and builds every section here too).
         With two cores or more the sections of :data:`PARALLEL_SECTIONS` are built in a process
         of their own meanwhile.
+    section_pool : multiprocessing pool, optional
+        That process, started by the caller with :func:`start_section_process` before its own
+        preparations (the reference ascent), so that its kernels compile meanwhile; the build closes
+        it (None: the build starts its own, unless ``render_workers`` is 0).
 
     Returns
     -------
@@ -392,12 +415,10 @@ def build_report(
         timings = {}
         n_steps = len(SECTIONS) + 1
         # the section process starts first and compiles its kernels while this one flies the ascent
-        pool = _section_pool() if render_workers != 0 else None
+        pool = section_pool if section_pool is not None or render_workers == 0 else start_section_process()
         apart: dict[str, Any] = {}  # section name -> AsyncResult of its process
         failed = True
         try:
-            if pool is not None:
-                pool.apply_async(_compile_kernels, (PARALLEL_SECTIONS,))
             conditions = ctx.conditions
             blob = _vehicle_blob(vehicle, conditions) if pool is not None else None
             if pool is not None and blob is None:  # cannot be handed over: every section is built here
