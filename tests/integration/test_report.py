@@ -165,7 +165,7 @@ def test_section_7_is_decided_again_from_each_launch_site(report):
     out, _ = report
     data = json.loads((out / "data" / "sixdof_launch_sites.json").read_text())
     assert len(data["sites"]) == 3 and set(data["verdicts"]) == set(data["sites"])
-    assert data["verdict_cases"] == [["step1", "severe"], ["step2", "severe"]]
+    assert data["verdict_cases"] == [["step2", "severe"]]
     for v in data["verdicts"].values():
         assert isinstance(v["sufficient"], bool) and 0.0 <= v["p_lost"] <= 1.0
     html = (out / "index.html").read_text()

@@ -228,6 +228,17 @@ def gust_outputs(state, h, table, coef, at=0):
 def advance_gusts(state, V, h, dt, noise, table, coef, at=0, start=0):
     """One step of every gust filter: returns (u_g, v_g, w_g, p_g) at the step start.
 
+    :func:`advance_gusts_work` with scratch of its own; a kernel that steps the filters in a loop
+    allocates the scratch once and calls that instead (an allocation per step cost the 6-DOF
+    ascent a sixth of its time). The arguments are those of :func:`advance_gusts_work` less ``work``.
+    """
+    return advance_gusts_work(state, np.empty(N_WORK), V, h, dt, noise, table, coef, at, start)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def advance_gusts_work(state, work, V, h, dt, noise, table, coef, at=0, start=0):
+    """One step of every gust filter with the caller's scratch: returns (u_g, v_g, w_g, p_g) at the step start.
+
     The state (updated in place) is advanced by the exact discretisation over ``dt`` with the
     airspeed and the altitude's scale lengths frozen at the step start; the gusts returned are
     those of the state on entry, for a kernel to hold over the step (or, with
@@ -237,6 +248,8 @@ def advance_gusts(state, V, h, dt, noise, table, coef, at=0, start=0):
     ----------
     state : ndarray
         Filter states at state[at : at + n_states] (from :func:`init_gusts`), updated in place.
+    work : ndarray (N_WORK,)
+        Scratch, overwritten (its content on entry is not read).
     V : float
         Airspeed [m/s] (Taylor's frozen field: the filters run at V / l).
     h : float
@@ -250,7 +263,6 @@ def advance_gusts(state, V, h, dt, noise, table, coef, at=0, start=0):
     at, start : int
         Offsets of the filter states in ``state`` and of this step's draw in ``noise``.
     """
-    work = np.empty(N_WORK)
     i, f = _bracket(table, h)
     # v and w have the same filter; above 2000 ft (L_v = L_w) the same transition too
     same = coef[1, C_ORDER] > 0 and table[i, 5] == table[i, 6] and table[i + 1, 5] == table[i + 1, 6]
@@ -289,10 +301,11 @@ def fly_gusts(V, h, dt, noise, table, coef):
     flat = noise.reshape(-1)
     out = np.zeros((n + 1, 4))
     state = np.zeros(m)
+    work = np.empty(N_WORK)
     init_gusts(state, flat, coef, 0, 0)
     for k in range(n):
-        out[k, 0], out[k, 1], out[k, 2], out[k, 3] = advance_gusts(
-            state, V[k], h[k], dt[k], flat, table, coef, 0, (k + 1) * m
+        out[k, 0], out[k, 1], out[k, 2], out[k, 3] = advance_gusts_work(
+            state, work, V[k], h[k], dt[k], flat, table, coef, 0, (k + 1) * m
         )
     out[n, 0], out[n, 1], out[n, 2], out[n, 3] = gust_outputs(state, h[n - 1] if n > 0 else 0.0, table, coef, 0)
     return out

@@ -426,4 +426,5 @@ def simulate_gusts(params: GustFilters, V, h, dt, rng: np.random.Generator) -> n
 # The compiled API (numba; call these from a kernel): see their docstrings.
 init_gusts = kernel.init_gusts
 advance_gusts = kernel.advance_gusts
+advance_gusts_work = kernel.advance_gusts_work
 gust_outputs = kernel.gust_outputs

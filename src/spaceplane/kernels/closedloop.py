@@ -759,6 +759,7 @@ def simulate_serial(
         for k in range(4):
             ng += int(g_coef[k, gk.C_ORDER])
         gstate = np.zeros(max(ng, 1))
+        gwork = np.empty(gk.N_WORK)  # the filters' scratch, once per run (not per step)
         nrows = noise.shape[1] // ng if ng > 0 else 1
         if mode == GUST_FILTERS:
             gk.init_gusts(gstate, noise[r], g_coef, 0, 0)
@@ -770,8 +771,8 @@ def simulate_serial(
             if mode == GUST_FILTERS:
                 Va = math.sqrt(x[rb.I_U] ** 2 + x[rb.I_V] ** 2 + x[rb.I_W] ** 2)
                 kn = 1 + step % (nrows - 1)
-                ug, vg, wgs, pg = gk.advance_gusts(
-                    gstate, Va, rb.air_altitude(x, par), dt, noise[r], g_table, g_coef, 0, kn * ng
+                ug, vg, wgs, pg = gk.advance_gusts_work(
+                    gstate, gwork, Va, rb.air_altitude(x, par), dt, noise[r], g_table, g_coef, 0, kn * ng
                 )
             if ext.shape[0] == 1:
                 e = ext[0]

@@ -24,9 +24,11 @@ LAUNCH_SITES = {
     "equator, heading east": (0.0, 0.0, 90.0),
     "Tanegashima (30.4° N, 131.0° E), heading east": (30.4, 131.0, 90.0),
 }
-#: The cases that decide §7 from a launch site: both designs in severe turbulence, the one intensity of
-#: MIL-F-8785C that is not zero at the high-Mach altitudes (light: zero above 13.7 km, moderate 19.8 km).
-VERDICT_CASES = (("step1", "severe"), ("step2", "severe"))
+#: The case that decides §7 from a launch site: severe turbulence, the one intensity of MIL-F-8785C
+#: not zero at the high-Mach altitudes (light: zero above 13.7 km, moderate 19.8 km), with the step-2
+#: gains, whose runs get there (with the step-1 gains about 85 % of the severe runs are lost in roll
+#: near Mach 1.4, so a few dozen runs per site leave none at high Mach to decide on).
+VERDICT_CASES = (("step2", "severe"),)
 
 
 def _site_options(site) -> dict:

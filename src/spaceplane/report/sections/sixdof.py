@@ -462,6 +462,7 @@ def _launch_sites(ctx, schedules) -> tuple[str, dict]:
             ]
         )
     cases = " and ".join(f"{g}/{s}" for g, s in VERDICT_CASES)
+    plural = "s" if len(VERDICT_CASES) > 1 else ""
     return (
         "<p><b>From a launch site.</b> The same ascent over the rotating WGS-84 Earth with J2 gravity "
         "(`simulate --dof 6 --earth wgs84 --launch-latitude DEG --launch-longitude DEG --azimuth DEG`): the "
@@ -471,9 +472,10 @@ def _launch_sites(ctx, schedules) -> tuple[str, dict]:
         f"turbulence, the same {LAUNCH_RUNS} seeds at each site; the time and the inertial speed at the final "
         "Mach number are medians over the runs that reach it, the demands the largest over all runs (elevator "
         f"about its trim). The last three columns decide §7 again from each site, with the criteria above, on "
-        f"the {cases} cases ({LAUNCH_RUNS} runs each, the same seeds at each site; severe is the one "
-        "intensity not zero at the high-Mach altitudes): the answer, the largest rudder command at high Mach "
-        "as a percentage of its limit, and the largest fraction of a case's runs lost anywhere. "
+        f"the {cases} case{plural} ({LAUNCH_RUNS} runs, the same seeds at each site; severe is the one "
+        "intensity not zero at the high-Mach altitudes, and with the step-1 gains most severe runs are lost "
+        "before high Mach, see the table above): the answer, the largest rudder command at high Mach "
+        "as a percentage of its limit, and the largest fraction of the runs lost anywhere. "
         + esc(sites_sentence(verdicts))
         + "</p>"
         + table(
