@@ -303,10 +303,10 @@ def start_section_process():
 
     Examples
     --------
-    >>> pool = start_section_process()
-    >>> pool is None or pool.apply(sum, ([1, 2],)) == 3          # a process of its own (or none, on one core)
+    >>> pool = start_section_process()                           # a process of its own (none on one core)
+    >>> pool is None or len(pool._pool) == 1                     # one worker: its jobs in the order given
     True
-    >>> if pool is not None:
+    >>> if pool is not None:                                     # not handed over: terminated
     ...     pool.terminate(); pool.join()
     """
     import multiprocessing
