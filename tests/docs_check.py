@@ -19,7 +19,7 @@ def public_callables(modules, *, methods=False):
 
 
 def undocumented_arguments(func):
-    """Arguments of ``func`` without a numpydoc line ``name : type`` (or ``a, name : type``)."""
+    """Arguments of ``func`` without a numpydoc line ``name : type`` (or ``a, name : type``; ``*args``)."""
     doc = inspect.getdoc(func) or ""
     if not doc:
         return ["(no docstring)"]
@@ -27,6 +27,7 @@ def undocumented_arguments(func):
     for pname in inspect.signature(func).parameters:
         if pname in ("self", "cls"):
             continue
-        if not re.search(rf"(^|\n)\s*(\w+,\s*)*{pname}(\s*,[\w\s,]*)?\s*:", doc):
+        # "name : type", "a, name : type", or "*args : type" / "**kw : type" as numpydoc writes them
+        if not re.search(rf"(^|\n)\s*(\w+,\s*)*\**{pname}(\s*,[\w\s,]*)?\s*:", doc):
             missing.append(pname)
     return missing

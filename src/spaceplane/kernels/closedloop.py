@@ -957,7 +957,7 @@ def run_serial(*args):
 
     Parameters
     ----------
-    *args
+    *args : object
         The arguments of :func:`simulate_serial`, in its order.
 
     Returns
