@@ -89,3 +89,13 @@ def test_every_report_kernel_is_known_to_the_cache_check():
     for module, name in REPORT_KERNELS:
         disp = getattr(importlib.import_module(module), name)
         assert disp._cache is not None and disp.targetoptions.get("cache", True), (module, name)
+
+
+def test_the_section_process_compiles_only_for_a_vehicle_it_will_fly(nal):
+    """A vehicle the 6-DOF section skips (no Q controller: the Navion) compiles no 6-DOF kernel on a
+    first run, so its report does not wait a minute for a section it leaves out."""
+    from spaceplane.vehicles import load_vehicle
+
+    navion = load_vehicle("navion")
+    assert builder._flies("sixdof", nal) and not builder._flies("sixdof", navion)
+    assert builder._flies("qcontrol", navion)  # a section without a say: compiled as before

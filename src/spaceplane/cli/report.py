@@ -35,7 +35,7 @@ def command(vehicle, out_dir, seed, reference, as_json):
         click.echo(
             f"compiling the numba kernels, once: about {estimate:.0f} s (later runs load them from the cache)", err=True
         )
-    pool = start_section_process()  # its 6-DOF kernel compiles while the reference ascent flies here
+    pool = start_section_process(v)  # its 6-DOF kernel compiles while the reference ascent flies here
     try:
         conditions = conditions_for(v, reference)
     except BaseException:

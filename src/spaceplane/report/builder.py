@@ -292,7 +292,7 @@ def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
     return section, ctx.files, ctx.figures, time.perf_counter() - t0
 
 
-def start_section_process():
+def start_section_process(vehicle=None):
     """Start the process that builds :data:`PARALLEL_SECTIONS` and have it compile their kernels.
 
     A one-process pool (its jobs run in the order given), or None on one core. Its first job
@@ -300,6 +300,12 @@ def start_section_process():
     caller that starts it before preparing the report (the ``report`` command, before it flies the
     reference ascent) has the 6-DOF kernel compiled meanwhile; :func:`build_report` takes it over
     (``section_pool``) and closes it. A caller that does not hand it over terminates it.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        The report's vehicle: a section whose module says it has nothing to fly for it (its
+        ``flies(vehicle)`` is false) compiles nothing, and the report does not wait for it.
 
     Examples
     --------
@@ -315,8 +321,16 @@ def start_section_process():
     if _cores() < 2 or not PARALLEL_SECTIONS:
         return None
     pool = multiprocessing.get_context("spawn").Pool(1, initializer=exit_with_parent, initargs=(os.getpid(),))
-    pool.apply_async(_compile_kernels, (PARALLEL_SECTIONS,))
+    names = tuple(n for n in PARALLEL_SECTIONS if vehicle is None or _flies(n, vehicle))
+    if names:
+        pool.apply_async(_compile_kernels, (names,))
     return pool
+
+
+def _flies(name: str, vehicle) -> bool:
+    """Whether section ``name`` has work for ``vehicle`` (its module's ``flies``; True without one)."""
+    flies = getattr(importlib.import_module(f"spaceplane.report.sections.{name}"), "flies", None)
+    return True if flies is None else bool(flies(vehicle))
 
 
 def _render(blob: bytes, path: str) -> dict:
@@ -415,7 +429,7 @@ def build_report(
         timings = {}
         n_steps = len(SECTIONS) + 1
         # the section process starts first and compiles its kernels while this one flies the ascent
-        pool = section_pool if section_pool is not None or render_workers == 0 else start_section_process()
+        pool = section_pool if section_pool is not None or render_workers == 0 else start_section_process(vehicle)
         apart: dict[str, Any] = {}  # section name -> AsyncResult of its process
         failed = True
         try:

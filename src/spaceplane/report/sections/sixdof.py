@@ -27,6 +27,7 @@ __all__ = [
     "RUNS",
     "SEVERITIES",
     "LAUNCH_RUNS",
+    "flies",
     "compile_kernels",
     "build",
     "zero_above_m",
@@ -44,6 +45,21 @@ RUNS = 100
 SEVERITIES = ("light", "moderate", "severe")
 #: Runs per launch site (the same seeds at each).
 LAUNCH_RUNS = 20
+
+
+def flies(vehicle) -> bool:
+    """Whether the vehicle file has what a 6-DOF ascent needs at the least (the [q_controller] gains,
+    the ascent, polar and engine, the clean derivative table); without them the section is skipped
+    and its kernel need not be compiled.
+
+    Examples
+    --------
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> flies(load_vehicle()), flies(load_vehicle("navion"))
+    (True, False)
+    """
+    needs = (vehicle.q_controller, vehicle.ascent, vehicle.polar, vehicle.engine)
+    return all(x is not None for x in needs) and "clean" in vehicle.derivatives
 
 
 def compile_kernels() -> None:
