@@ -158,4 +158,5 @@ def test_a_longitudinal_only_vehicle_gets_its_report_without_lateral_results(tmp
     assert not (tmp_path / "r" / "figures" / "fig7b.png").exists() and "Fig. 10" not in text
     assert "LCDP (1)" not in text and "K3 (2)" not in text  # no lateral columns
     assert "'acceptable' contours" not in text  # its step-2 region is its own, not the paper's
+    assert "No lateral loops" in text and "aileron and rudder together" not in text  # robustness: pitch loops
     assert summary["cells"]["reproduced"] == 0 and not any(w in text for w in PAPER_WORDING)

@@ -59,6 +59,47 @@ def _spiral_goal(ctx) -> str:
     return f" ({fmt(points[0].lateral.modes['spiral'][0].real, 3)} 1/s)" if points else ""
 
 
+def _multiloop_table(results) -> list:
+    """The lateral multi-loop disk margins of both designs (aileron and rudder together), as page parts."""
+    html = []
+    ml_rows = []
+    for p1, p2 in zip(results["step1"], results["step2"]):
+        row = [f"{p1.mach:g}"]
+        for p in (p1, p2):
+            ml = p.multiloop["lateral"]
+            if not any(lm.active for lm in p.loops["lateral"]):
+                row += ["no loop", "", ""]
+                continue
+            var = ", ".join(
+                f"{k}: {_clean(_db(g)) + 0.0:+.2f} dB {_clean(math.degrees(ph)) + 0.0:+.1f}°"
+                for k, g, ph in zip(ml.inputs, ml.worst_gain, ml.worst_phase)
+            )
+            row += [fmt(_clean(ml.alpha), 3), fmt(ml.frequency, 3), var]
+        ml_rows.append(row)
+    html.append("<h3>Multi-loop disk margin, aileron and rudder together (plant input)</h3>")
+    html.append(
+        "<p>Independent simultaneous gain and phase changes in both channels (structured singular value, "
+        "exact for two channels); the last column is the smallest simultaneous variation that puts a "
+        "closed-loop root on the imaginary axis at that frequency (gain-only at ω = 0).</p>"
+    )
+    html.append(
+        table(
+            [
+                "Mach",
+                "α (1)",
+                "ω [rad/s] (1)",
+                "destabilising variation (1)",
+                "α (2)",
+                "ω [rad/s] (2)",
+                "destabilising variation (2)",
+            ],
+            ml_rows,
+            left_columns=1,
+        )
+    )
+    return html
+
+
 def build(ctx):
     """The robustness section: loop-at-a-time stability margins of both designs (Nichols charts).
 
@@ -125,11 +166,14 @@ def build(ctx):
             "comparison": comp.to_dict(),
         },
     )
-    taus = ", ".join(f"{k} {a.time_constant_s * 1e3:g} ms" for k, a in v.actuators.items())
+    absent = v.absent_axes("clean").get("lateral")  # a longitudinal-only vehicle: its pitch loops alone
+    axes = ("longitudinal",) if absent else ("longitudinal", "lateral")
+    surfaces, sensors = (("elevator",), "α, q") if absent else (("elevator", "aileron", "rudder"), "α, q; β, p, r, φ")
+    taus = ", ".join(f"{k} {a.time_constant_s * 1e3:g} ms" for k, a in v.actuators.items() if k in surfaces)
     html = [
         f"<p>The paper judges robustness by eigenvalue sensitivities (eqs 24–25) and concludes (§7) that the "
         "step-2 design “has a lower robustness”. Here each loop of both designs is broken at a surface "
-        "command (elevator, aileron, rudder) or a fed-back sensor (α, q; β, p, r, φ), the other loops closed, "
+        f"command ({', '.join(surfaces)}) or a fed-back sensor ({sensors}), the other loops closed, "
         f"with the actuator lags of the vehicle file ({esc(taus)}) in the loop: upper and lower gain margin, "
         "phase margin, delay margin and the balanced disk margin α (gains within "
         "[(1 − α/2)/(1 + α/2), (1 + α/2)/(1 − α/2)] or phases ±2 atan(α/2) are tolerated). Open-loop "
@@ -138,7 +182,9 @@ def build(ctx):
         f"{MIL_F_9490D['gain_margin_db']:g} dB both ways and {MIL_F_9490D['phase_margin_deg']:g}° at each "
         f"break point ({MIL_F_9490D_EDGE['gain_margin_db']:g} dB / {MIL_F_9490D_EDGE['phase_margin_deg']:g}° "
         "at the envelope edges, here the first and last design Mach number; no phase margin for loop modes "
-        "below 0.06 Hz). `spaceplane margins` gives every loop, a delay option and the JSON.</p>",
+        "below 0.06 Hz). `spaceplane margins` gives every loop, a delay option and the JSON."
+        + (f" No lateral loops: {esc(absent)}." if absent else "")
+        + "</p>",
         "".join(
             figure(f, c)
             for f, c in zip(
@@ -154,7 +200,7 @@ def build(ctx):
     ]
     rows = []
     for p1, p2 in zip(results["step1"], results["step2"]):
-        for axis in ("longitudinal", "lateral"):
+        for axis in axes:
             rows.append([f"{p1.mach:g}", axis] + _cells(_worst(p1.loops[axis])) + _cells(_worst(p2.loops[axis])))
     html.append("<h3>Step 1 against step 2, margin by margin (worst loop of each axis)</h3>")
     html.append(
@@ -213,41 +259,8 @@ def build(ctx):
         + "; ".join(f"{n} at Mach {esc(', '.join(f'{m:g}' for m in ms) or 'none')}" for n, ms in meets.items())
         + ".</p>"
     )
-    ml_rows = []
-    for p1, p2 in zip(results["step1"], results["step2"]):
-        row = [f"{p1.mach:g}"]
-        for p in (p1, p2):
-            ml = p.multiloop["lateral"]
-            if not any(lm.active for lm in p.loops["lateral"]):
-                row += ["no loop", "", ""]
-                continue
-            var = ", ".join(
-                f"{k}: {_clean(_db(g)) + 0.0:+.2f} dB {_clean(math.degrees(ph)) + 0.0:+.1f}°"
-                for k, g, ph in zip(ml.inputs, ml.worst_gain, ml.worst_phase)
-            )
-            row += [fmt(_clean(ml.alpha), 3), fmt(ml.frequency, 3), var]
-        ml_rows.append(row)
-    html.append("<h3>Multi-loop disk margin, aileron and rudder together (plant input)</h3>")
-    html.append(
-        "<p>Independent simultaneous gain and phase changes in both channels (structured singular value, "
-        "exact for two channels); the last column is the smallest simultaneous variation that puts a "
-        "closed-loop root on the imaginary axis at that frequency (gain-only at ω = 0).</p>"
-    )
-    html.append(
-        table(
-            [
-                "Mach",
-                "α (1)",
-                "ω [rad/s] (1)",
-                "destabilising variation (1)",
-                "α (2)",
-                "ω [rad/s] (2)",
-                "destabilising variation (2)",
-            ],
-            ml_rows,
-            left_columns=1,
-        )
-    )
+    if not absent:
+        html += _multiloop_table(results)
 
     (c1, sc1), (c2, sc2) = ((probs[d].criterion_either, probs[d].criterion_standard_error) for d in ("step1", "step2"))
     pr_rows = [
