@@ -915,10 +915,12 @@ def simulate_serial(
     return summary, history, n_rec, demand
 
 
+#: The argument names of :func:`simulate_serial`, in its order.
+_PARAMETERS = tuple(inspect.signature(simulate_serial.py_func).parameters)
 #: Positions of the arguments of :func:`simulate_serial` with one row per run (sliced into chunks of runs).
 _PER_RUN = frozenset(
     i
-    for i, name in enumerate(inspect.signature(simulate_serial.py_func).parameters)
+    for i, name in enumerate(_PARAMETERS)
     if name in ("x0", "par_all", "cl_all", "K_all", "q_gain_all", "noise", "gust_z")
 )
 
@@ -993,42 +995,24 @@ def compile_kernel():
     >>> n_rec.shape, len(simulate_serial.signatures) == max(before, 1)   # one signature, whatever called first
     ((0,), True)
     """
-    row, table = np.zeros(1), np.zeros((1, 1))
-    return run_serial(
-        np.zeros((0, N_STATE)),  # x0
-        np.zeros((0, rb.N_PAR)),  # par_all
-        row,  # aero_mach
-        table,  # aero
-        row,  # polar_mach
-        table,  # polar
-        table,  # atm
-        np.zeros((0, N_CL)),  # cl_all
-        row,  # sched_mach
-        np.zeros((0, 1, 6)),  # K_all
-        row,  # q_mach
-        np.zeros((0, 1)),  # q_gain_all
-        row,  # ff_mach
-        row,  # ff_alpha
-        0.0,  # env_h0
-        1.0,  # env_dh
-        table,  # env
-        0.0,  # mach_m0
-        1.0,  # mach_dm
-        table,  # mtab
-        np.zeros((0, 1)),  # noise
-        table,  # g_table
-        table,  # g_coef
-        np.zeros((0, 1)),  # gust_z
-        np.zeros((1, 3)),  # ext
-        0.04,  # dt
-        0.0,  # t_max
-        1.0,  # mach_final
-        1,  # record_every
-        1,  # n_record
-        0.0,  # demand_m0
-        1.0,  # demand_dm
-        1,  # n_demand
-    )
+    row, table, per_run = np.zeros(1), np.zeros((1, 1)), np.zeros((0, 1))
+    values = {
+        "x0": np.zeros((0, N_STATE)),
+        "par_all": np.zeros((0, rb.N_PAR)),
+        "cl_all": np.zeros((0, N_CL)),
+        "K_all": np.zeros((0, 1, 6)),
+        "q_gain_all": per_run,
+        "noise": per_run,
+        "gust_z": per_run,
+        "ext": np.zeros((1, 3)),
+        **dict.fromkeys(("aero_mach", "polar_mach", "sched_mach", "q_mach", "ff_mach", "ff_alpha"), row),
+        **dict.fromkeys(("aero", "polar", "atm", "env", "mtab", "g_table", "g_coef"), table),
+        **dict.fromkeys(("env_h0", "mach_m0", "t_max", "demand_m0"), 0.0),
+        **dict.fromkeys(("env_dh", "mach_dm", "mach_final", "demand_dm"), 1.0),
+        "dt": 0.04,
+        **dict.fromkeys(("record_every", "n_record", "n_demand"), 1),
+    }
+    return run_serial(*(values[name] for name in _PARAMETERS))  # in the kernel's own order
 
 
 def simulate_batch(
