@@ -444,6 +444,22 @@ class Vehicle:
         "q_controller": "[q_controller]",
     }
 
+    def missing(self, *attributes: str) -> list[str]:
+        """The file tables (``"[ascent]"``...) of the optional ``attributes`` the vehicle lacks.
+
+        Parameters
+        ----------
+        *attributes : str
+            As :meth:`require`.
+
+        Examples
+        --------
+        >>> from spaceplane.vehicles import load_vehicle
+        >>> load_vehicle("navion").missing("ascent", "q_controller"), load_vehicle().missing("ascent")
+        (['[ascent]', '[q_controller]'], [])
+        """
+        return [self._TABLES[a] for a in attributes if getattr(self, a) is None]
+
     def require(self, *attributes: str, what: str = "this analysis") -> None:
         """Raise one clear :class:`~spaceplane.errors.SpaceplaneError` if any of the optional tables is missing.
 
@@ -456,7 +472,7 @@ class Vehicle:
         attributes : str
             Vehicle attributes an analysis needs (e.g. ``"ascent"``, ``"polar"``).
         """
-        missing = [self._TABLES[a] for a in attributes if getattr(self, a) is None]
+        missing = self.missing(*attributes)
         if missing:
             where = f" ({self.path.name})" if self.path else ""
             raise SpaceplaneError(f"vehicle {self.id!r}{where} has no {' or '.join(missing)} table, which {what} needs")

@@ -58,8 +58,7 @@ def flies(vehicle) -> bool:
     >>> flies(load_vehicle()), flies(load_vehicle("navion"))
     (True, False)
     """
-    needs = (vehicle.q_controller, vehicle.ascent, vehicle.polar, vehicle.engine)
-    return all(x is not None for x in needs) and "clean" in vehicle.derivatives
+    return not vehicle.missing("q_controller", "ascent", "polar", "engine") and "clean" in vehicle.derivatives
 
 
 def compile_kernels() -> None:
