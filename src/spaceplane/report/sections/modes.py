@@ -209,24 +209,11 @@ def build(ctx):
             "; ".join(cap_a),
         )
     )
-    cap_b = ["Fig. 7 (b) dutch roll, roll and spiral"]
-    if canard:
-        cap_b.append("open squares: with canards")
-    if goals:
-        cap_b.append(
-            "stars" + (" and dotted line" if len({p.mach for p in clean}) > 1 else "") + ": the step-1 design goals"
-        )
-    if paper:
-        cap_b.append(
-            f"dutch roll 'desired' (shaded, dash-dotted: {desired.source}) and 'acceptable' (dashed: the "
-            "paper's step-2 region, reconstructed); roll acceptable T ≤ 3 s and spiral λ ≤ 0 as stated "
-            "in §5.3"
-        )
     absent = vehicle.absent_axes(main).get("lateral")  # a longitudinal-only file: no lateral modes to show
     if absent:
         parts.append(f"<p>No lateral modes (Fig. 7 (b) and the table's lateral columns): {esc(absent)}.</p>")
     else:
-        parts.append(_figure_7b(ctx, clean, canard, cap_b, desired, acceptable, goals))
+        parts.append(_figure_7b(ctx, clean, canard, paper, desired, acceptable, goals))
 
     # The unaugmented eigenvalue table.
     shown = [m for m in MODE_NAMES if not (absent and m in LATERAL_MODES)]
@@ -245,8 +232,21 @@ def build(ctx):
     return _rest(ctx, vehicle, main, clean, canard, parts)
 
 
-def _figure_7b(ctx, clean, canard, cap_b, desired, acceptable, goals) -> str:
-    """Fig. 7 (b): the lateral modes at the reference points."""
+def _figure_7b(ctx, clean, canard, paper, desired, acceptable, goals) -> str:
+    """Fig. 7 (b): the lateral modes at the reference points, with its caption."""
+    cap_b = ["Fig. 7 (b) dutch roll, roll and spiral"]
+    if canard:
+        cap_b.append("open squares: with canards")
+    if goals:
+        cap_b.append(
+            "stars" + (" and dotted line" if len({p.mach for p in clean}) > 1 else "") + ": the step-1 design goals"
+        )
+    if paper:
+        cap_b.append(
+            f"dutch roll 'desired' (shaded, dash-dotted: {desired.source}) and 'acceptable' (dashed: the "
+            "paper's step-2 region, reconstructed); roll acceptable T ≤ 3 s and spiral λ ≤ 0 as stated "
+            "in §5.3"
+        )
     return figure(
         ctx.save_figure(
             "fig7b",
