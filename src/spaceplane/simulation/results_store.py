@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import importlib.metadata
 import json
 import os
 import platform
@@ -56,13 +57,19 @@ from spaceplane.kernels.closedloop import LOST_CAUSES
 from spaceplane.simulation.ascent import HISTORY_UNITS
 from spaceplane.simulation.sixdof_ascent import HISTORY_UNITS as SIXDOF_HISTORY_UNITS
 
-try:  # optional dependency (spaceplane[montecarlo]); check_resources refuses --out without it
+
+def _arrow():
+    """pyarrow and its compute, dataset and parquet modules, imported when a folder is written or
+    read (not with this module: the in-memory campaigns of the report need none of them, and
+    importing them costs about half a second). pyarrow is the optional ``spaceplane[montecarlo]``
+    dependency; :func:`spaceplane.simulation.montecarlo.check_resources` refuses ``--out`` without it."""
     import pyarrow as pa
     import pyarrow.compute as pc
     import pyarrow.dataset as ds
     import pyarrow.parquet as pq
-except ImportError:  # pragma: no cover - optional dependency
-    pa = pc = ds = pq = None
+
+    return pa, pc, ds, pq
+
 
 FORMAT = "spaceplane-montecarlo/1"
 #: columns of the per-run summary -> unit
@@ -174,8 +181,8 @@ def provenance(campaign, seed: int, runs: int, spec, histories: bool) -> dict:
     ('dispersed', 0, 3)
     """
     versions = {"numpy": np.__version__, "numba": numba.__version__, "python": platform.python_version()}
-    if pa is not None:
-        versions["pyarrow"] = pa.__version__
+    with contextlib.suppress(importlib.metadata.PackageNotFoundError):  # the optional extra not installed
+        versions["pyarrow"] = importlib.metadata.version("pyarrow")
     return {
         "format": FORMAT,
         "package": "spaceplane",
@@ -233,6 +240,7 @@ def _identity(prov: dict) -> dict:
 
 
 def _arrow_table(columns: dict, units: dict, descriptions: dict, prov: dict):
+    pa = _arrow()[0]
     fields, arrays = [], []
     for name, values in columns.items():
         arr = pa.array(np.asarray(values))
@@ -250,7 +258,7 @@ def _write_parquet_atomic(table, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        pq.write_table(table, tmp, compression="zstd")
+        _arrow()[3].write_table(table, tmp, compression="zstd")
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -521,7 +529,7 @@ class Dataset:
         damaged = []
         for part in self.parts():
             try:
-                pq.read_table(part, columns=list(self.units))
+                _arrow()[3].read_table(part, columns=list(self.units))
             except Exception as exc:  # noqa: BLE001 - pyarrow raises ArrowInvalid, OSError, KeyError, ...
                 text = str(exc).strip()
                 damaged.append((part, one_line(text.splitlines()[0]) if text else type(exc).__name__))
@@ -558,6 +566,7 @@ class Dataset:
 
     def done(self) -> np.ndarray:
         """Run indices already on disk (checked unique)."""
+        pq = _arrow()[3]
         runs = [pq.read_table(p, columns=["run"]).column("run").to_numpy() for p in self.parts()]
         done = np.concatenate(runs) if runs else np.zeros(0, dtype=np.int64)
         if np.unique(done).size != done.size:
@@ -621,6 +630,7 @@ def read_summary(out):
     parts = sorted(folder.glob("part-*.parquet"))
     if not parts:
         raise SpaceplaneError(f"{out}: no campaign results (summary/part-*.parquet)")
+    pa, _, _, pq = _arrow()
     tables = [pq.read_table(p) for p in parts]
     table = pa.concat_tables(tables, promote_options="default")
     table = table.replace_schema_metadata(tables[0].schema.metadata)
@@ -655,6 +665,7 @@ def read_histories(out, runs=None):
     folder = Path(out) / "histories"
     if not folder.is_dir():
         raise SpaceplaneError(f"{out}: no time histories (the campaign ran without histories)")
+    _, pc, ds, _ = _arrow()
     data = ds.dataset(folder, format="parquet")
     flt = None if runs is None else pc.field("run").isin(list(np.atleast_1d(runs).tolist()))
     return data.to_table(filter=flt).sort_by([("run", "ascending"), ("time_s", "ascending")])
