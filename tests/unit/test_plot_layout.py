@@ -28,6 +28,30 @@ def test_save_describes_size_dpi_and_smallest_font(tmp_path):
         assert im.size == (meta["width_px"], meta["height_px"])
 
 
+def test_save_lays_the_figure_out_once_with_matplotlibs_own_pixels(tmp_path):
+    """save() fixes the constrained layout before drawing (one draw instead of two): the PNG has the
+    pixels of matplotlib's own savefig of the same figure, legend below the axes and twin axes included."""
+    import pickle
+
+    import matplotlib.pyplot as plt
+    from matplotlib.image import imread
+
+    from spaceplane.plots._style import RC, legend_below, twin_axes
+
+    fig = new_figure(HALF_WIDTH_IN, 3.0)
+    ax, ax2 = twin_axes(fig, "Mach number", "left [deg]", "right [kPa]")
+    ax.plot([1, 2, 3], [0.1, 0.5, 0.2], label="a long label of the first curve")
+    ax2.plot([1, 2, 3], [50, 52, 49], color="C3", label="second")
+    legend_below(ax)
+    blob = pickle.dumps(fig)
+    save(fig, tmp_path / "ours.png")
+    theirs = pickle.loads(blob)
+    with plt.rc_context(RC):
+        theirs.savefig(tmp_path / "theirs.png", dpi=SAVE_DPI)
+    plt.close(theirs)
+    assert np.array_equal(imread(tmp_path / "ours.png"), imread(tmp_path / "theirs.png"))
+
+
 def test_size_images_writes_the_description_on_known_images_only():
     page = figure("figures/a.png", "Fig. 1") + figure("figures/b.png", "Fig. 2")
     meta = {"figures/a.png": {"display_width_px": 512, "display_height_px": 300, "dpi": 220, "min_font_pt": 9.0}}
