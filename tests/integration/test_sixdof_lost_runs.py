@@ -15,6 +15,7 @@ import pytest
 from spaceplane.kernels import closedloop as ck
 from spaceplane.kernels import rigidbody as rb
 from spaceplane.simulation import sixdof_ascent as sa
+from spaceplane.simulation.seeds import run_seed
 from spaceplane.simulation.yaw_axis import campaign_statistics
 
 DT = sa.DEFAULT_DT_S
@@ -87,7 +88,9 @@ def test_a_completed_run_is_not_lost(nal):
 def test_campaign_statistics_report_where_and_why_the_runs_are_lost(severe):
     runs, seed = 6, 11
     c = campaign_statistics({("step1", "severe"): severe}, runs, seed)["cases"][("step1", "severe")]
-    summary, _ = _fly(severe, range(seed, seed + runs))  # the same seeds, one by one: seed + i
+    summary, _ = _fly(
+        severe, [int(s) for s in run_seed(seed, range(runs))]
+    )  # run i: run_seed(seed, i), as simulate --run i
     cause = summary[:, COL["lost_cause"]].astype(int)
     lost = cause > 0
     assert lost.any()  # severe Dryden gusts lose step-1 runs (docs/sixdof.md)

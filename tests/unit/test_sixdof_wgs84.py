@@ -269,6 +269,25 @@ def test_site_verdicts_decide_section_7_from_each_site_with_the_campaign_criteri
     assert out["equator"]["mach_high"] == pytest.approx(out["still"]["mach_high"], rel=0.05)
 
 
+def test_fly_sites_reuses_runs_already_flown_only_with_the_same_setup(vehicle, spherical):
+    """A site's flights given by the caller (the report's campaign over the non-rotating Earth) are
+    reduced, not flown again, when their set-up is the site's own; any other set-up is flown again,
+    and the first k runs of a campaign are the campaign of k runs."""
+    from spaceplane.simulation.launch_sites import fly_sites
+    from spaceplane.simulation.yaw_axis import fly_cases
+
+    case = ("step1", "light")
+    setup = prepare_sixdof(vehicle, gains="step1", turbulence="dryden", severity="light", schedule=spherical.schedule)
+    summary, demand = fly_cases({case: setup}, 3, 2)[case]
+    marked = np.full_like(summary, 7.0)  # not a flight: shows whether it was used
+    kw = {"runs": 2, "seed": 2, "cases": (case,), "schedules": {"step1": spherical.schedule}, "sites": {"still": None}}
+    used = fly_sites(vehicle, **kw, flown={"still": {case: (setup, marked, demand)}})["still"]["flown"][case][0]
+    assert used.shape[0] == 2 and np.all(used == 7.0)
+    other = dataclasses.replace(setup, K=setup.K * 1.1)
+    again = fly_sites(vehicle, **kw, flown={"still": {case: (other, marked, demand)}})["still"]["flown"][case][0]
+    assert np.array_equal(again, summary[:2])
+
+
 def test_campaign_file_launch_site(tmp_path):
     from spaceplane.simulation.campaign import load_campaign
 

@@ -5,6 +5,7 @@ import click
 from spaceplane.cli._common import json_option, out_option, seed_option, vehicle_option
 from spaceplane.cli._envelope import conditions_for, echo_envelope, reference_option
 from spaceplane.report import build_report
+from spaceplane.report.sections.sixdof import RUNS
 from spaceplane.vehicles import load_vehicle
 
 __all__ = ["command"]
@@ -15,8 +16,17 @@ __all__ = ["command"]
 @out_option("", default="report", show_default=True, help="Folder of the report (replaced atomically at the end).")
 @seed_option(default=0, show_default=True, help="Seed of every random process (a non-negative integer).")
 @reference_option
+@click.option(
+    "--runs",
+    type=click.IntRange(1, 10_000),
+    default=RUNS,
+    show_default=True,
+    metavar="N",
+    help="Monte Carlo runs per case of the 6-DOF section (6 cases; a percentage's standard error is at most "
+    "50/sqrt(N) points, the time grows with N).",
+)
 @json_option
-def command(vehicle, out_dir, seed, reference, as_json):
+def command(vehicle, out_dir, seed, reference, runs, as_json):
     """Run every analysis on the vehicle and write DIR/index.html with figures and CSV/JSON data.
 
     For the paper's vehicle (data equal to the embedded NAL Spaceplane's), each paper table is shown in
@@ -46,10 +56,10 @@ def command(vehicle, out_dir, seed, reference, as_json):
     con = Console(stderr=True)
     if not con.is_terminal:  # a log or a pipe: one plain line per step, no bar
         summary = build_report(
-            v, out_dir, reference=conditions, seed=seed, progress=_plain_progress(), section_pool=pool
+            v, out_dir, reference=conditions, seed=seed, runs=runs, progress=_plain_progress(), section_pool=pool
         )
     else:
-        summary = _with_bar(con, v, out_dir, seed, conditions, pool)
+        summary = _with_bar(con, v, out_dir, seed, runs, conditions, pool)
     if as_json:
         echo_envelope(
             v,
@@ -81,7 +91,7 @@ def _plain_progress():
     return progress
 
 
-def _with_bar(con, v, out_dir, seed, conditions, pool):
+def _with_bar(con, v, out_dir, seed, runs, conditions, pool):
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(
@@ -92,4 +102,6 @@ def _with_bar(con, v, out_dir, seed, conditions, pool):
         def progress(title, i, n):
             bar.update(task, description=title, total=n, completed=i)
 
-        return build_report(v, out_dir, reference=conditions, seed=seed, progress=progress, section_pool=pool)
+        return build_report(
+            v, out_dir, reference=conditions, seed=seed, runs=runs, progress=progress, section_pool=pool
+        )

@@ -88,6 +88,7 @@ class ReportContext:
     reference: FlightConditions | str = "auto"  # FlightConditions built by the entry point, or a source name
     seed: int = 0
     quick: bool = False
+    runs: int | None = None  # Monte Carlo runs per case of the 6-DOF section (None: its default)
     cache: dict = field(default_factory=dict)
     files: list = field(default_factory=list)
     renderer: Executor | None = None  # a concurrent.futures executor that renders figures, or None
@@ -277,7 +278,7 @@ def _compile_kernels(names) -> None:
             warm()
 
 
-def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
+def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool, runs: int | None):
     """Section process: build one section into the report's temporary folder, drawing its own figures.
 
     Returns (Section, files written, figure descriptions, seconds).
@@ -285,7 +286,7 @@ def _section_process(name: str, blob: bytes, out: str, seed: int, quick: bool):
     import pickle
 
     vehicle, conditions = pickle.loads(blob)  # noqa: S301 - pickled by the parent build (_vehicle_blob), never an input file
-    ctx = ReportContext(vehicle=vehicle, out=Path(out), reference=conditions, seed=seed, quick=quick)
+    ctx = ReportContext(vehicle=vehicle, out=Path(out), reference=conditions, seed=seed, quick=quick, runs=runs)
     module = importlib.import_module(f"spaceplane.report.sections.{name}")
     t0 = time.perf_counter()
     section = module.build(ctx)
@@ -361,6 +362,7 @@ def build_report(
     reference="auto",
     seed: int = 0,
     quick: bool = False,
+    runs: int | None = None,
     progress=None,
     render_workers=None,
     section_pool=None,
@@ -383,6 +385,9 @@ def build_report(
         Fewer points where a section allows it (Mach grids, seeds, Monte Carlo runs). For the
         test suite: it saves only about 10 % (most of the time is drawing the figures), so the
         ``report`` command does not offer it.
+    runs : int, optional
+        Monte Carlo runs per case of the 6-DOF section (default
+        :data:`spaceplane.report.sections.sixdof.RUNS`).
     progress : callable, optional
         ``progress(step_title, index, total)`` before each section and before the figures are
         collected (``total`` steps).
@@ -424,7 +429,9 @@ def build_report(
             (tmp / stale).unlink(missing_ok=True)
         n_render = min(2, max(0, _cores() - 1)) if render_workers is None else render_workers
         renderer = _renderer(n_render) if n_render > 0 else None
-        ctx = ReportContext(vehicle=vehicle, out=tmp, reference=reference, seed=seed, quick=quick, renderer=renderer)
+        ctx = ReportContext(
+            vehicle=vehicle, out=tmp, reference=reference, seed=seed, quick=quick, runs=runs, renderer=renderer
+        )
         built = {}
         timings = {}
         n_steps = len(SECTIONS) + 1
@@ -452,7 +459,7 @@ def build_report(
                 timings[name] = time.perf_counter() - t0
                 if pool is not None and not apart:  # the first section done: its kernels are compiled
                     apart = {
-                        n: pool.apply_async(_section_process, (n, blob, str(tmp), seed, quick))
+                        n: pool.apply_async(_section_process, (n, blob, str(tmp), seed, quick, runs))
                         for n in SECTIONS
                         if n in PARALLEL_SECTIONS
                     }
@@ -508,6 +515,7 @@ def build_report(
             "python": platform.python_version(),
             "seed": seed,
             "quick": quick,
+            "runs": runs or importlib.import_module("spaceplane.report.sections.sixdof").RUNS,
             "date": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         }
         elapsed = time.perf_counter() - start

@@ -1,9 +1,9 @@
 """The 6-DOF ascent flown from launch sites over the rotating WGS-84 Earth, beside the non-rotating Earth.
 
-:func:`compare_launch_sites` flies the same seeds from each site of :data:`LAUNCH_SITES` (heading east)
-and over the non-rotating spherical Earth, with one gain schedule, and gives per site the Mach-12
-time, the inertial speed there and the largest surface demands; :func:`site_verdicts` decides the
-paper's §7 question (is the yaw-axis control sufficient at high Mach?) from each site with the
+:func:`fly_sites` flies the same seeds from each site of :data:`LAUNCH_SITES` (heading east)
+and over the non-rotating spherical Earth, with one gain schedule; :func:`compare_launch_sites` gives
+per site the Mach-12 time, the inertial speed there and the largest surface demands, and
+:func:`site_verdicts` decides the paper's §7 question (is the yaw-axis control sufficient at high Mach?) from each site with the
 criteria of :func:`spaceplane.simulation.yaw_axis.yaw_verdict`.
 """
 
@@ -12,11 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from spaceplane.kernels import closedloop as ck
-from spaceplane.simulation.seeds import run_seed
-from spaceplane.simulation.sixdof_ascent import prepare_sixdof, run_batch_sixdof
-from spaceplane.simulation.yaw_axis import campaign_statistics, high_mach, yaw_verdict
+from spaceplane.simulation.sixdof_ascent import prepare_sixdof
+from spaceplane.simulation.yaw_axis import campaign_statistics, fly_cases, high_mach, yaw_verdict
 
-__all__ = ["LAUNCH_SITES", "VERDICT_CASES", "compare_launch_sites", "site_verdicts"]
+__all__ = ["LAUNCH_SITES", "VERDICT_CASES", "fly_sites", "compare_launch_sites", "site_verdicts"]
 
 #: name -> (geodetic latitude, longitude, azimuth) [deg]; None: the non-rotating spherical Earth.
 LAUNCH_SITES = {
@@ -38,6 +37,92 @@ def _site_options(site) -> dict:
     return {"earth": "wgs84", "launch_latitude_deg": site[0], "launch_longitude_deg": site[1], "azimuth_deg": site[2]}
 
 
+def fly_sites(
+    vehicle,
+    *,
+    runs: int = 20,
+    seed: int = 0,
+    cases=VERDICT_CASES,
+    turbulence: str = "dryden",
+    schedules=None,
+    reference="auto",
+    sites=None,
+    flown=None,
+) -> dict:
+    """Fly the ``cases`` from each launch site with the same seeds: the flights that
+    :func:`compare_launch_sites` and :func:`site_verdicts` reduce.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    runs : int
+        Runs per case and site: runs ``0 .. runs - 1`` of
+        :func:`~spaceplane.simulation.yaw_axis.fly_cases` (the seeds of
+        :func:`~spaceplane.simulation.seeds.run_seed`), the same gust draws at every site.
+    seed : int
+    cases : sequence of (str, str)
+        (gains, severity) pairs.
+    turbulence : str
+        As :func:`~spaceplane.simulation.sixdof_ascent.prepare_sixdof`.
+    schedules : dict, optional
+        gains -> GainSchedule, reused instead of new designs (one per gains for every site).
+    reference : FlightConditions or {"auto", "table", "trajectory"}
+    sites : dict, optional
+        Instead of :data:`LAUNCH_SITES`.
+    flown : dict, optional
+        site name -> {case: (setup, summary, demand)} already flown with these seeds and at least
+        ``runs`` runs (a campaign over the non-rotating Earth, say): not flown again where ``setup``
+        is the site's own (the same options, gains and closed-loop scalars), else flown here.
+
+    Returns
+    -------
+    dict
+        site name -> ``{"setups": {case: setup}, "flown": {case: (summary, demand)}}``, ``runs`` rows each.
+
+    Examples
+    --------
+    >>> from spaceplane.simulation.sixdof_ascent import prepare_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> nal = load_vehicle()
+    >>> schedule = prepare_sixdof(nal, gains="step1", turbulence="none").schedule
+    >>> out = fly_sites(nal, runs=1, cases=(("step1", "light"),), turbulence="none",
+    ...                 schedules={"step1": schedule}, sites={"equator": (0.0, 0.0, 90.0)})
+    >>> summary, demand = out["equator"]["flown"][("step1", "light")]
+    >>> summary.shape[0], bool(summary[0, ck.SUM_NAMES.index("completed")] == 1.0)
+    (1, True)
+    """
+    sites = LAUNCH_SITES if sites is None else sites
+    schedules = dict(schedules or {})
+    flown = flown or {}
+    out = {}
+    for name, site in sites.items():
+        setups = {}
+        for gains, severity in cases:
+            setups[(gains, severity)] = setup = prepare_sixdof(
+                vehicle,
+                gains=gains,
+                turbulence=turbulence,
+                severity=severity,
+                schedule=schedules.get(gains),
+                reference=reference,
+                **_site_options(site),
+            )
+            schedules[gains] = setup.schedule
+        done = {
+            case: (summ[:runs], demand[:runs])
+            for case, (given, summ, demand) in flown.get(name, {}).items()
+            if case in setups and _same_flight(given, setups[case]) and summ.shape[0] >= runs
+        }
+        done.update(fly_cases({c: su for c, su in setups.items() if c not in done}, runs, seed))
+        out[name] = {"setups": setups, "flown": done}
+    return out
+
+
+def _same_flight(a, b) -> bool:
+    """Whether two 6-DOF set-ups fly the same runs from the same seeds."""
+    return a.options == b.options and np.array_equal(a.K, b.K) and np.array_equal(a.cl, b.cl)
+
+
 def compare_launch_sites(
     vehicle,
     *,
@@ -49,6 +134,7 @@ def compare_launch_sites(
     schedule=None,
     reference="auto",
     sites=None,
+    flights=None,
 ) -> dict:
     """Fly ``runs`` seeded ascents from each launch site and over the non-rotating Earth.
 
@@ -66,6 +152,9 @@ def compare_launch_sites(
     reference : FlightConditions or {"auto", "table", "trajectory"}
     sites : dict, optional
         Instead of :data:`LAUNCH_SITES`.
+    flights : dict, optional
+        :func:`fly_sites`' result with the case ``(gains, severity)`` among its cases: reduced, not
+        flown again (the other arguments but ``gains`` and ``severity`` are then not used).
 
     Returns
     -------
@@ -86,25 +175,26 @@ def compare_launch_sites(
     >>> abs(r["east"]["median_latitude_deg"]) < 1e-9, r["still"]["median_latitude_deg"]   # no gusts: along the equator
     (True, nan)
     """
-    sites = LAUNCH_SITES if sites is None else sites
-    seeds = run_seed(seed, np.arange(runs))
-    out = {}
-    for name, site in sites.items():
-        setup = prepare_sixdof(
+    case = (gains, severity)
+    if flights is None:
+        flights = fly_sites(
             vehicle,
-            gains=gains,
+            runs=runs,
+            seed=seed,
+            cases=(case,),
             turbulence=turbulence,
-            severity=severity,
-            schedule=schedule,
+            schedules={gains: schedule} if schedule is not None else None,
             reference=reference,
-            **_site_options(site),
+            sites=sites,
         )
-        schedule = setup.schedule
-        summary, _, _, _ = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False)
+    out = {}
+    for name, flight in flights.items():
+        setup = flight["setups"][case]
+        summary, _ = flight["flown"][case]
         col = {k: summary[:, i] for i, k in enumerate(ck.SUM_NAMES)}
         done = col["completed"] > 0.5
         row = {
-            "runs": int(runs),
+            "runs": int(summary.shape[0]),
             "completed": int(done.sum()),
             "median_time_s": float(np.median(col["final_time_s"][done])) if done.any() else float("nan"),
             "median_inertial_speed_mps": float(np.median(col["final_inertial_speed_mps"][done]))
@@ -136,12 +226,13 @@ def site_verdicts(
     schedules=None,
     reference="auto",
     sites=None,
+    flights=None,
 ) -> dict:
     """§7's answer from each launch site: :func:`~spaceplane.simulation.yaw_axis.yaw_verdict` of the
     ``cases`` flown there.
 
-    Each site flies every case with the seeds ``seed .. seed + runs - 1`` of
-    :func:`~spaceplane.simulation.yaw_axis.campaign_statistics` (the same gust draws at every site);
+    Each site flies every case with runs ``0 .. runs - 1`` of
+    :func:`~spaceplane.simulation.yaw_axis.fly_cases` (the same gust draws at every site);
     "high Mach" is the upper part of each site's own flown Mach range
     (:func:`~spaceplane.simulation.yaw_axis.high_mach`).
 
@@ -151,7 +242,7 @@ def site_verdicts(
     runs : int
         Runs per case and site.
     seed : int
-        First seed.
+        The campaign seed.
     cases : sequence of (str, str)
         (gains, severity) pairs; by default :data:`VERDICT_CASES`.
     turbulence : str
@@ -161,6 +252,8 @@ def site_verdicts(
     reference : FlightConditions or {"auto", "table", "trajectory"}
     sites : dict, optional
         Instead of :data:`LAUNCH_SITES`.
+    flights : dict, optional
+        :func:`fly_sites`' result for these ``cases``: reduced, not flown again.
 
     Returns
     -------
@@ -182,22 +275,20 @@ def site_verdicts(
     >>> [(name, v["sufficient"], v["p_lost"]) for name, v in out.items()]
     [('still', True, 0.0), ('equator', True, 0.0)]
     """
-    sites = LAUNCH_SITES if sites is None else sites
-    schedules = dict(schedules or {})
+    if flights is None:
+        flights = fly_sites(
+            vehicle,
+            runs=runs,
+            seed=seed,
+            cases=cases,
+            turbulence=turbulence,
+            schedules=schedules,
+            reference=reference,
+            sites=sites,
+        )
     out = {}
-    for name, site in sites.items():
-        setups = {}
-        for gains, severity in cases:
-            setups[(gains, severity)] = setup = prepare_sixdof(
-                vehicle,
-                gains=gains,
-                turbulence=turbulence,
-                severity=severity,
-                schedule=schedules.get(gains),
-                reference=reference,
-                **_site_options(site),
-            )
-            schedules[gains] = setup.schedule
-        stats = campaign_statistics(setups, runs, seed)
-        out[name] = {**yaw_verdict(stats, high_mach(stats)), "runs": int(runs), "cases": [list(c) for c in cases]}
+    for name, flight in flights.items():
+        n = min(summ.shape[0] for summ, _ in flight["flown"].values())
+        stats = campaign_statistics(flight["setups"], n, seed, flown=flight["flown"])
+        out[name] = {**yaw_verdict(stats, high_mach(stats)), "runs": int(n), "cases": [list(c) for c in cases]}
     return out

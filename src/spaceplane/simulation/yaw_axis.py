@@ -1,8 +1,8 @@
 """The paper's §7 question, asked of the 6-DOF ascent: is the yaw-axis control
 sufficient at high Mach numbers with the stated actuator limits?
 
-:func:`campaign_statistics` flies a Monte Carlo of each prepared case (gains x turbulence severity)
-with the closed-loop kernel and reduces it to saturation and loss fractions, where (Mach) and why
+:func:`fly_cases` flies a Monte Carlo of each prepared case (gains x turbulence severity) with the
+closed-loop kernel; :func:`campaign_statistics` reduces it to saturation and loss fractions, where (Mach) and why
 (which threshold, :func:`loss_statistics`) runs are lost, and demand envelopes in Mach;
 :func:`yaw_verdict` answers from those numbers alone, for any vehicle. The report renders them.
 """
@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from spaceplane.kernels.closedloop import LOST_CAUSES, SUM_NAMES
+from spaceplane.simulation.seeds import run_seed
 from spaceplane.simulation.sixdof_ascent import run_batch_sixdof
 
 __all__ = [
@@ -22,6 +23,7 @@ __all__ = [
     "SURFACES",
     "CAUSE_LABELS",
     "loss_statistics",
+    "fly_cases",
     "campaign_statistics",
     "high_mach",
     "yaw_verdict",
@@ -86,7 +88,51 @@ def loss_statistics(final_mach, lost_cause) -> dict:
     }
 
 
-def campaign_statistics(setups, runs: int, seed: int) -> dict:
+def fly_cases(setups, runs: int, seed: int) -> dict:
+    """Fly ``runs`` seeded ascents of each prepared case, without recording histories.
+
+    Run ``i`` of every case draws its gusts from
+    ``numpy.random.default_rng(run_seed(seed, i))`` (:func:`spaceplane.simulation.seeds.run_seed`),
+    as ``spaceplane simulate --dof 6 --seed SEED --run i`` does: the cases fly the same draws, and
+    any run can be flown again alone. The first ``k`` rows of a case are the campaign of ``k`` runs.
+
+    Parameters
+    ----------
+    setups : Mapping[tuple, SixDofSetup]
+        (gains, severity) -> setup.
+    runs : int
+        Runs per case.
+    seed : int
+        The campaign seed (non-negative).
+
+    Returns
+    -------
+    dict
+        (gains, severity) -> ``(summary, demand)`` of
+        :func:`~spaceplane.simulation.sixdof_ascent.run_batch_sixdof`, one row per run.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spaceplane.simulation.seeds import run_seed
+    >>> from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof
+    >>> from spaceplane.vehicles import load_vehicle
+    >>> v = load_vehicle()
+    >>> setup = prepare_sixdof(v, turbulence="dryden", severity="light")
+    >>> summary, demand = fly_cases({("step1", "light"): setup}, 2, 3)[("step1", "light")]
+    >>> alone = simulate_sixdof(v, seed=int(run_seed(3, 1)[0]), setup=setup).summary()   # run 1, flown alone
+    >>> bool(summary[1, SUM_NAMES.index("max_abs_rudder_deg")] == alone["max_abs_rudder_deg"])
+    True
+    """
+    seeds = run_seed(seed, np.arange(runs))
+    out = {}
+    for key, setup in setups.items():
+        summ, _, _, demand = run_batch_sixdof(setup, [np.random.default_rng(int(s)) for s in seeds], record=False)
+        out[key] = (summ, demand)
+    return out
+
+
+def campaign_statistics(setups, runs: int, seed: int, flown=None) -> dict:
     """Monte Carlo of each prepared case: saturation, stability and loss fractions, where and why runs
     are lost (``lost``: :func:`loss_statistics`; ``lost_mach``: the lost runs' final Mach numbers)
     and demand envelopes.
@@ -96,29 +142,37 @@ def campaign_statistics(setups, runs: int, seed: int) -> dict:
     setups : Mapping[tuple, SixDofSetup]
         (gains, severity) -> setup.
     runs : int
-        Runs per case (seeds ``seed .. seed + runs - 1``).
+        Runs per case (runs ``0 .. runs - 1`` of :func:`fly_cases`).
     seed : int
-        First seed.
+        The campaign seed.
+    flown : Mapping[tuple, tuple], optional
+        Cases already flown by :func:`fly_cases` with this seed and at least ``runs`` runs (their
+        first ``runs`` rows are used); the other cases are flown here.
 
     Examples
     --------
+    >>> from spaceplane.simulation.seeds import run_seed
     >>> from spaceplane.simulation.sixdof_ascent import prepare_sixdof, simulate_sixdof
     >>> from spaceplane.vehicles import load_vehicle
     >>> v = load_vehicle()
     >>> setup = prepare_sixdof(v, turbulence="dryden", severity="light")
-    >>> case = campaign_statistics({("step1", "light"): setup}, 2, 3)["cases"][("step1", "light")]   # seeds 3 and 4
+    >>> case = campaign_statistics({("step1", "light"): setup}, 2, 3)["cases"][("step1", "light")]   # runs 0 and 1
     >>> case["lost"]["of"], case["p_unstable"] == case["lost"]["fraction"], case["mach_range"]
     (2, True, (1.33, 12.0))
-    >>> runs = [simulate_sixdof(v, seed=s, setup=setup).summary() for s in (3, 4)]   # the same runs one by one
+    >>> runs = [simulate_sixdof(v, seed=int(s), setup=setup).summary() for s in run_seed(3, [0, 1])]   # one by one
     >>> case["max_rudder_deg"] == max(r["max_abs_rudder_deg"] for r in runs)
     True
     """
     # one vehicle, one flown Mach range: every case has the same bins
     out = {"mach": next(iter(setups.values())).demand_mach, "cases": {}}
     col = {k: SUM_NAMES.index(k) for k in SUM_NAMES}
+    results = dict(flown or {})
+    results.update(fly_cases({key: setup for key, setup in setups.items() if key not in results}, runs, seed))
     for key, setup in setups.items():
-        rngs = [np.random.default_rng(seed + i) for i in range(runs)]
-        summ, _, _, demand = run_batch_sixdof(setup, rngs, record=False)
+        summ, demand = results[key]
+        if summ.shape[0] < runs:
+            raise ValueError(f"flown[{key!r}]: {summ.shape[0]} runs, {runs} asked for")
+        summ, demand = summ[:runs], demand[:runs]
         saturated_bins = demand[:, :, 3:6] > 0.5  # (runs, bins, surface): at a limit in that bin
         # a bin a run flew through (its Mach from the start to where it stopped) holds its largest
         # command, zero included; the bins beyond are NaN (not a command of zero)

@@ -17,9 +17,15 @@ from spaceplane.kernels.closedloop import (
 from spaceplane.plots.sixdof import plot_demand_envelopes
 from spaceplane.report.builder import Section
 from spaceplane.report.html import esc, figure, fmt, table
-from spaceplane.simulation.launch_sites import VERDICT_CASES, compare_launch_sites, site_verdicts
+from spaceplane.simulation.launch_sites import (
+    LAUNCH_SITES,
+    VERDICT_CASES,
+    compare_launch_sites,
+    fly_sites,
+    site_verdicts,
+)
 from spaceplane.simulation.sixdof_ascent import prepare_sixdof
-from spaceplane.simulation.yaw_axis import CAUSE_LABELS, campaign_statistics, high_mach, yaw_verdict
+from spaceplane.simulation.yaw_axis import CAUSE_LABELS, campaign_statistics, fly_cases, high_mach, yaw_verdict
 
 __all__ = [
     "TITLE",
@@ -39,11 +45,13 @@ __all__ = [
 TITLE = "6-DOF ascent in turbulence (the paper's future work)"
 #: The title for a vehicle without the paper's published data.
 TITLE_OTHER = "6-DOF ascent in turbulence"
-#: Runs per (gains, severity) case: a fraction estimated from 100 runs has a standard error of at most
-#: 5 points, enough for the section's statements; a campaign of its own flies more.
-RUNS = 100
+#: Runs per (gains, severity) case by default (``spaceplane report --runs N`` sets it): a fraction
+#: estimated from 50 runs has a standard error of at most 7 points, enough for the section's
+#: statements; ``--runs 100`` halves the variance (5 points) in twice the time, and a campaign of its
+#: own (``spaceplane montecarlo --dof 6``) flies as many as wanted.
+RUNS = 50
 SEVERITIES = ("light", "moderate", "severe")
-#: Runs per launch site (the same seeds at each).
+#: Runs per launch site (the same seeds at each; at most the campaign's runs per case).
 LAUNCH_RUNS = 20
 
 
@@ -122,7 +130,9 @@ def build(ctx):
             title=TITLE if ctx.has_paper else TITLE_OTHER,
             skipped=f"no 6-DOF ascent for this vehicle: {exc}",
         )
-    stats = campaign_statistics(setups, RUNS, ctx.seed)
+    runs = ctx.runs or RUNS
+    flown = fly_cases(setups, runs, ctx.seed)
+    stats = campaign_statistics(setups, runs, ctx.seed, flown=flown)
     mach = stats["mach"]
     figs = []
     for surface in ("rudder", "aileron"):
@@ -140,7 +150,7 @@ def build(ctx):
                             lim,
                             surface,
                             f"{surface.capitalize()} demand along the ascent, {gains} gains, "
-                            f"Dryden turbulence, {RUNS} runs per severity",
+                            f"Dryden turbulence, {runs} runs per severity",
                             lost_mach=lost,
                         ),
                     ),
@@ -152,7 +162,8 @@ def build(ctx):
     ctx.write_json(
         "data/sixdof.json",
         {
-            "runs_per_case": RUNS,
+            "runs_per_case": runs,
+            "seed": ctx.seed,
             "mach": mach.tolist(),
             "cases": [
                 {
@@ -184,9 +195,11 @@ def build(ctx):
         "the pitch loop K1, K2 and the lateral loops K3–K6 scheduled in Mach, first-order actuators with "
         f"position and rate limits ({esc(acts)}; the paper gives none: the vehicle file's [actuators], "
         "else the package's defaults, each with its source as listed) and MIL-F-8785C Dryden gusts "
-        f"in u, v, w and p. {RUNS} seeds per case (a percentage below has a standard error of at most "
-        f"{50 / np.sqrt(RUNS):.0f} points); <code>spaceplane simulate --dof 6</code> flies one, "
-        f"<code>spaceplane montecarlo --dof 6 --runs N</code> as many as wanted.</p>",
+        f"in u, v, w and p. {runs} runs per case, the same gust draws in every case (a percentage below has a "
+        f"standard error of at most {50 / np.sqrt(runs):.0f} points; <code>spaceplane report --runs N</code> "
+        f"sets the number). Run <i>i</i> of a case is <code>spaceplane simulate --dof 6 --gains G --turbulence "
+        f"dryden --severity S --seed {ctx.seed} --run <i>i</i></code>; <code>spaceplane montecarlo --dof 6 "
+        "--runs N</code> flies a campaign of its own.</p>",
         "".join(figure(f, c) for f, c in figs),
     ]
     rows = []
@@ -259,7 +272,7 @@ def build(ctx):
         "13.7 km; moderate: above 65 000 ft, 19.8 km), so a case without gusts at the high-Mach altitudes "
         "does not test the rudder there.</p>"
     )
-    sites_html, site_vd = _launch_sites(ctx, schedules)
+    sites_html, site_vd = _launch_sites(ctx, setups, flown)
     html.append(sites_html)
     ascent = ctx.cache.get("ascent")
     return Section(
@@ -423,22 +436,32 @@ def sites_sentence(sites) -> str:
     return f"From the launch sites ({scope}): " + "; ".join(f"{w} from {n}" for n, w in words.items()) + "."
 
 
-def _launch_sites(ctx, schedules) -> tuple[str, dict]:
+def _launch_sites(ctx, setups, flown) -> tuple[str, dict]:
     """The paragraph and table of the ascent from launch sites over the rotating Earth, and §7's
-    answer from each site (:func:`spaceplane.simulation.launch_sites.site_verdicts`)."""
-    rows_by_site = compare_launch_sites(
-        ctx.vehicle, runs=LAUNCH_RUNS, seed=ctx.seed, schedule=schedules["step1"], reference=ctx.conditions
+    answer from each site (:func:`spaceplane.simulation.launch_sites.site_verdicts`), from one set of
+    flights per site: the verdict case's, the non-rotating Earth's taken from the campaign's own runs."""
+    case = VERDICT_CASES[0]
+    n = min(LAUNCH_RUNS, ctx.runs or RUNS)  # the non-rotating Earth's: the campaign's first runs
+    still = next(name for name, site in LAUNCH_SITES.items() if site is None)
+    flights = fly_sites(
+        ctx.vehicle,
+        runs=n,
+        seed=ctx.seed,
+        cases=VERDICT_CASES,
+        schedules={g: setups[(g, sev)].schedule for g, sev in VERDICT_CASES},
+        reference=ctx.conditions,
+        flown={still: {c: (setups[c], *flown[c]) for c in VERDICT_CASES if c in flown}},
     )
-    verdicts = site_verdicts(
-        ctx.vehicle, runs=LAUNCH_RUNS, seed=ctx.seed, schedules=schedules, reference=ctx.conditions
-    )
+    rows_by_site = compare_launch_sites(ctx.vehicle, gains=case[0], severity=case[1], flights=flights)
+    verdicts = site_verdicts(ctx.vehicle, seed=ctx.seed, cases=VERDICT_CASES, flights=flights)
     ctx.write_json(
         "data/sixdof_launch_sites.json",
         {
-            "runs_per_site": LAUNCH_RUNS,
-            "gains": "step1",
+            "runs_per_site": n,
+            "seed": ctx.seed,
+            "gains": case[0],
             "turbulence": "dryden",
-            "severity": "light",
+            "severity": case[1],
             "sites": rows_by_site,
             "verdict_cases": [list(c) for c in VERDICT_CASES],
             "verdicts": {
@@ -483,13 +506,14 @@ def _launch_sites(ctx, schedules) -> tuple[str, dict]:
         "(`simulate --dof 6 --earth wgs84 --launch-latitude DEG --launch-longitude DEG --azimuth DEG`): the "
         "initial speed and the Q controller's airspeed are relative to the turning atmosphere, so an eastward "
         "start carries the Earth's own speed (465 m/s at the equator, 401 m/s at 30.4° N) and the Coriolis "
-        "acceleration 2ΩV (about 0.5 m/s² at Mach 12) acts on the climb. Step-1 gains, light Dryden "
-        f"turbulence, the same {LAUNCH_RUNS} seeds at each site; the time and the inertial speed at the final "
-        "Mach number are medians over the runs that reach it, the demands the largest over all runs (elevator "
-        f"about its trim). The last three columns decide §7 again from each site, with the criteria above, on "
-        f"the {cases} case{plural} ({LAUNCH_RUNS} runs, the same seeds at each site; severe is the one "
-        "intensity not zero at the high-Mach altitudes, and with the step-1 gains most severe runs are lost "
-        "before high Mach, see the table above): the answer, the largest rudder command at high Mach "
+        "acceleration 2ΩV (about 0.5 m/s² at Mach 12) acts on the climb. The "
+        f"{cases} case{plural}, the same {n} runs (gust draws) at each site, the non-rotating Earth's "
+        "being runs 0 to "
+        f"{n - 1} of the campaign above (severe is the one intensity not zero at the high-Mach "
+        "altitudes; with the step-1 gains most severe runs are lost before high Mach, see the table above). "
+        "The time and the inertial speed at the final Mach number are medians over the runs that reach it, "
+        "the demands the largest over all runs (elevator about its trim). The last three columns decide §7 "
+        "again from each site, with the criteria above: the answer, the largest rudder command at high Mach "
         "as a percentage of its limit, and the largest fraction of the runs lost anywhere. "
         + esc(sites_sentence(verdicts))
         + "</p>"
