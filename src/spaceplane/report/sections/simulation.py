@@ -11,6 +11,7 @@ from spaceplane.plots.turbulence import plot_figure_13
 from spaceplane.report.builder import Section
 from spaceplane.report.html import comparison_html, esc, figure, table
 from spaceplane.report.sections.trajectory import ascent
+from spaceplane.simulation._kernel import SUM_NAMES
 from spaceplane.simulation.ascent import prepare, run_batch, simulate_ascent
 from spaceplane.simulation.seeds import run_seed
 from spaceplane.verification.simulation import A_ELEVATOR, compare_section_6
@@ -20,6 +21,15 @@ __all__ = ["TITLE", "N_SEEDS", "N_SEEDS_QUICK", "build", "answer"]
 TITLE = "Augmented ascent in clear-air turbulence (§6, Figs. 13-14)"
 N_SEEDS = 20
 N_SEEDS_QUICK = 5
+
+
+#: The per-run peaks of the §6 kernel's summary the seeds table gives.
+_PEAKS = ("max_abs_elevator_deg", "max_abs_q_deviation_percent", "max_abs_alpha_turb_deg")
+
+
+def _named(summary) -> dict:
+    """The §6 kernel's per-run summary (runs x :data:`~spaceplane.simulation._kernel.SUM_NAMES`) by column name."""
+    return {name: summary[:, k] for k, name in enumerate(SUM_NAMES)}
 
 
 def build(ctx):
@@ -105,13 +115,10 @@ def build(ctx):
             if sev == "light"
             else prepare(vehicle, turbulence="paper", severity=sev, reference=ctx.conditions, plant=setup.plant)
         )
-        s, _, _ = run_batch(st, [np.random.default_rng(int(k)) for k in seeds], record=False)
-        completed = s[:, 6] > 0.5
+        s = _named(run_batch(st, [np.random.default_rng(int(k)) for k in seeds], record=False)[0])
         summary[str(sev)] = {
-            "stable_fraction": float(np.mean(completed & st.closed_loop_stable)),
-            "max_abs_elevator_deg": float(s[:, 2].max()),
-            "max_abs_q_deviation_percent": float(s[:, 3].max()),
-            "max_abs_alpha_turb_deg": float(s[:, 4].max()),
+            "stable_fraction": float(np.mean((s["completed"] > 0.5) & st.closed_loop_stable)),
+            **{k: float(s[k].max()) for k in _PEAKS},
         }
         rows.append(
             [
@@ -122,7 +129,7 @@ def build(ctx):
                 summary[str(sev)]["max_abs_alpha_turb_deg"],
             ]
         )
-    s_printed, _, _ = run_batch(printed_setup, [np.random.default_rng(int(k)) for k in seeds], record=False)
+    s_printed = _named(run_batch(printed_setup, [np.random.default_rng(int(k)) for k in seeds], record=False)[0])
     point_mass = {
         "reference": {
             "run0_max_abs_q_deviation_percent": sim.max_abs_q_deviation_percent,
@@ -131,8 +138,8 @@ def build(ctx):
         },
         "perturbed": {
             "run0_max_abs_q_deviation_percent": printed.max_abs_q_deviation_percent,
-            "max_abs_q_deviation_percent": float(s_printed[:, 3].max()),
-            "max_abs_elevator_deg": float(s_printed[:, 2].max()),
+            "max_abs_q_deviation_percent": float(s_printed["max_abs_q_deviation_percent"].max()),
+            "max_abs_elevator_deg": float(s_printed["max_abs_elevator_deg"].max()),
         },
     }
     ctx.write_json(
