@@ -141,3 +141,28 @@ def test_only_roll_and_spiral_carry_the_coupled_flag_along_the_ascent(nal, nal_a
     for p in analyse_modes(nal, machs, reference="trajectory", ascent=nal_ascent):
         assert p.roll.coupled and p.spiral.coupled and not p.dutch_roll.coupled
         assert p.to_dict()["modes"]["dutch_roll"].get("coupled") is None
+
+
+def test_a_longitudinal_only_vehicle_with_an_ascent_gets_a_longitudinal_mode_map(tmp_path):
+    """A copy of the NAL Spaceplane without lateral derivatives still flies its ascent: its mode map
+    and its answer show the longitudinal modes alone (its lateral roots are only kinematics)."""
+    import dataclasses
+
+    from spaceplane.report.builder import ReportContext
+    from spaceplane.report.sections import modes as section
+    from spaceplane.vehicles import load_vehicle
+
+    nal = load_vehicle()
+    tables = {}
+    for config, t in nal.derivatives.items():
+        cols = {k: (np.zeros_like(c) if k.startswith(("CY_", "Cl_", "Cn_")) else c) for k, c in t.columns.items()}
+        tables[config] = dataclasses.replace(t, columns=cols)
+    v = dataclasses.replace(nal, derivatives=tables)
+    assert "lateral" in v.absent_axes("clean") and not v.missing("ascent", "polar", "engine")
+    s = section.build(ReportContext(vehicle=v, out=tmp_path, quick=True))
+    panels = (tmp_path / "figures" / "mode_map.csv").read_text()
+    assert "longitudinal modes" in panels and "lateral modes" not in panels
+    full = section.build(ReportContext(vehicle=nal, out=tmp_path / "nal", quick=True))
+    assert "dutch roll" in full.answer[1] and "spiral" in full.answer[1]  # the NAL's own: unstable at high Mach
+    assert "dutch roll" not in s.answer[1] and "spiral" not in s.answer[1]
+    assert "Mode map: every longitudinal mode" in s.html

@@ -10,7 +10,16 @@ import numpy as np
 from matplotlib.ticker import MaxNLocator
 
 from spaceplane.plots._labels import PointLabels
-from spaceplane.plots._style import FULL_WIDTH_IN, PAPER_MARKER, RC, SMALL_FONT_PT, legend_below, new_figure
+from spaceplane.plots._style import (
+    FULL_WIDTH_IN,
+    HALF_WIDTH_IN,
+    PAPER_MARKER,
+    RC,
+    SMALL_FONT_PT,
+    legend_below,
+    new_figure,
+    wrap_title,
+)
 
 __all__ = ["plot_figure_7a", "plot_figure_7b", "plot_mode_map"]
 
@@ -319,7 +328,7 @@ def plot_figure_7b(
     return fig
 
 
-def plot_mode_map(mode_map, points=()):
+def plot_mode_map(mode_map, points=(), lateral: bool = True):
     """The mode map: real parts (top) and imaginary parts (bottom) of every mode against Mach.
 
     Parameters
@@ -327,6 +336,9 @@ def plot_mode_map(mode_map, points=()):
     mode_map : ModeMap
     points : sequence of ModeSet, optional
         Reference points (e.g. the seven of Table A.1) drawn as markers on the curves.
+    lateral : bool
+        Draw the lateral modes beside the longitudinal ones (False: a vehicle without lateral
+        derivatives, whose lateral roots are only kinematics).
 
     Returns
     -------
@@ -341,14 +353,19 @@ def plot_mode_map(mode_map, points=()):
     >>> len(fig.axes)
     4
     >>> plt.close(fig)
+    >>> fig = plot_mode_map(mode_map(load_vehicle()), lateral=False)   # the longitudinal modes alone
+    >>> len(fig.axes), fig.axes[0].get_title().startswith("longitudinal")
+    (2, True)
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
 
     M = mode_map.mach
-    fig = new_figure(FULL_WIDTH_IN, 6.4)
+    groups = [("longitudinal", ("short_period", "phugoid")), ("lateral", ("dutch_roll", "roll", "spiral"))]
+    groups = groups if lateral else groups[:1]
+    fig = new_figure(FULL_WIDTH_IN if lateral else HALF_WIDTH_IN, 6.4)
     with plt.rc_context(RC):
-        axes = fig.subplots(2, 2, sharex=True)
-        groups = [("longitudinal", ("short_period", "phugoid")), ("lateral", ("dutch_roll", "roll", "spiral"))]
+        axes = fig.subplots(2, len(groups), sharex=True, squeeze=False)
         for col, (title, modes) in enumerate(groups):
             ax_re, ax_im = axes[0, col], axes[1, col]
             for mode in modes:
@@ -392,7 +409,8 @@ def plot_mode_map(mode_map, points=()):
             ax_im.set_ylabel("|Im λ| [1/s] (symlog; 0 = real roots)")
             ax_im.set_xlabel("Mach number")
             legend_below(ax_im, *ax_re.get_legend_handles_labels())  # below the axes: it covers no curve
-        fig.suptitle(
+        title = (
             f"Mode map: eigenvalues along the ascent at {len(M)} Mach numbers (second root dashed; shaded: unstable)"
         )
+        fig.suptitle(title if lateral else wrap_title(title))
     return fig

@@ -102,8 +102,9 @@ def design_goals(ctx):
     return goals
 
 
-def answer(clean, mmap=None) -> tuple:
-    """The question 'stable at each Mach number, unaugmented?' answered from the computed modes.
+def answer(clean, mmap=None, lateral: bool = True) -> tuple:
+    """The question 'stable at each Mach number, unaugmented?' answered from the computed modes
+    (the longitudinal ones alone with ``lateral`` False: a vehicle without lateral derivatives).
 
     Examples
     --------
@@ -120,9 +121,10 @@ def answer(clean, mmap=None) -> tuple:
     >>> question, "<li>Mach 0.158: every mode stable</li>" in body
     ('Is the vehicle stable at each Mach number, unaugmented?', True)
     """
+    names = [m for m in MODE_NAMES if lateral or m not in LATERAL_MODES]
     groups: dict[tuple[str, ...], list[float]] = {}
     for p in clean:
-        bad = tuple(m for m in MODE_NAMES if _unstable(p.modes[m]))
+        bad = tuple(m for m in names if _unstable(p.modes[m]))
         groups.setdefault(bad, []).append(p.mach)
     lines = []
     for bad, machs in groups.items():
@@ -141,7 +143,7 @@ def answer(clean, mmap=None) -> tuple:
         summary = mmap.summary()
         spans = [
             f"{MODE_LABELS[m]} at Mach " + "; ".join(f"{a:.2f}–{b:.2f}" for a, b in summary[m]["unstable"])
-            for m in MODE_NAMES
+            for m in names
             if summary[m]["unstable"]
         ]
         body += (
@@ -266,6 +268,7 @@ def _figure_7b(ctx, clean, canard, paper, desired, acceptable, goals) -> str:
 
 def _rest(ctx, vehicle, main, clean, canard, parts):
     """The section after the eigenvalue table: the notes, the mode map along the ascent, the comparisons."""
+    absent = vehicle.absent_axes(main).get("lateral")  # no lateral modes: the longitudinal ones alone
     geo_note = _vehicle_note(vehicle, main)
     if geo_note:
         parts.insert(1, f"<p>{esc(geo_note)}</p>")
@@ -275,7 +278,7 @@ def _rest(ctx, vehicle, main, clean, canard, parts):
             "[propulsion]): the mode map along the ascent does not apply; the modes above are at the "
             "file's reference conditions.</p>"
         )
-        return _finish(ctx, vehicle, clean, canard, parts, [], answer(clean))
+        return _finish(ctx, vehicle, clean, canard, parts, [], answer(clean, lateral=not absent))
     # Mode map along the computed ascent.
     _ascent(ctx)  # the flown ascent first (computed once, on the context), as the other sections
     n = 60 if ctx.quick else 211
@@ -284,8 +287,8 @@ def _rest(ctx, vehicle, main, clean, canard, parts):
     )
     parts.append(
         figure(
-            ctx.save_figure("mode_map", plot_mode_map(mmap)),
-            f"Mode map: every mode along the computed ascent at {n} Mach numbers",
+            ctx.save_figure("mode_map", plot_mode_map(mmap, lateral=not absent)),
+            f"Mode map: every {'' if not absent else 'longitudinal '}mode along the computed ascent at {n} Mach numbers",
         )
     )
     parts.append('<p>The map\'s numbers: <a href="data/mode_map.csv">mode_map.csv</a>.</p>')
@@ -307,11 +310,12 @@ def _rest(ctx, vehicle, main, clean, canard, parts):
                     spans(summary[m]["non_oscillatory"]) if m in ("short_period", "phugoid", "dutch_roll") else "–",
                 ]
                 for m in MODE_NAMES
+                if not (absent and m in LATERAL_MODES)
             ],
             left_columns=3,
         )
     )
-    coupled = summary.get("roll_spiral_coupled") or []
+    coupled = [] if absent else summary.get("roll_spiral_coupled") or []
     if coupled:
         parts.append(
             '<div class="note"><p><b>Between the reference points.</b> Where C_nβ changes sign, '
@@ -323,7 +327,7 @@ def _rest(ctx, vehicle, main, clean, canard, parts):
             "good as that interpolation.</p></div>"
         )
 
-    return _finish(ctx, vehicle, clean, canard, parts, [], answer(clean, mmap))
+    return _finish(ctx, vehicle, clean, canard, parts, [], answer(clean, mmap, lateral=not absent))
 
 
 def _vehicle_note(vehicle, config) -> str:
