@@ -31,6 +31,7 @@ __all__ = [
     "TITLE",
     "TITLE_OTHER",
     "RUNS",
+    "RUNS_QUICK",
     "SEVERITIES",
     "LAUNCH_RUNS",
     "flies",
@@ -50,9 +51,16 @@ TITLE_OTHER = "6-DOF ascent in turbulence"
 #: statements; ``--runs 100`` halves the variance (5 points) in twice the time, and a campaign of its
 #: own (``spaceplane montecarlo --dof 6``) flies as many as wanted.
 RUNS = 50
+#: Runs per case of a quick report (``build_report(quick=True)``).
+RUNS_QUICK = 12
 SEVERITIES = ("light", "moderate", "severe")
 #: Runs per launch site (the same seeds at each; at most the campaign's runs per case).
 LAUNCH_RUNS = 20
+
+
+def _runs(ctx) -> int:
+    """Runs per case: the report's ``runs``, else :data:`RUNS` (:data:`RUNS_QUICK` in a quick report)."""
+    return ctx.runs or (RUNS_QUICK if ctx.quick else RUNS)
 
 
 def flies(vehicle) -> bool:
@@ -130,7 +138,7 @@ def build(ctx):
             title=TITLE if ctx.has_paper else TITLE_OTHER,
             skipped=f"no 6-DOF ascent for this vehicle: {exc}",
         )
-    runs = ctx.runs or RUNS
+    runs = _runs(ctx)
     flown = fly_cases(setups, runs, ctx.seed)
     stats = campaign_statistics(setups, runs, ctx.seed, flown=flown)
     mach = stats["mach"]
@@ -441,7 +449,7 @@ def _launch_sites(ctx, setups, flown) -> tuple[str, dict]:
     answer from each site (:func:`spaceplane.simulation.launch_sites.site_verdicts`), from one set of
     flights per site: the verdict case's, the non-rotating Earth's taken from the campaign's own runs."""
     case = VERDICT_CASES[0]
-    n = min(LAUNCH_RUNS, ctx.runs or RUNS)  # the non-rotating Earth's: the campaign's first runs
+    n = min(LAUNCH_RUNS, _runs(ctx))  # the non-rotating Earth's: the campaign's first runs
     still = next(name for name, site in LAUNCH_SITES.items() if site is None)
     flights = fly_sites(
         ctx.vehicle,
