@@ -496,7 +496,7 @@ def _stage(
     aux[16] = q_ref
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _stage_called(
     t,
     x,
@@ -568,114 +568,68 @@ def _stage_called(
     )
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
-def simulate_serial(
-    x0,
-    par_all,
-    aero_mach,
-    aero,
-    polar_mach,
-    polar,
-    atm,
-    cl_all,
-    sched_mach,
-    K_all,
-    q_mach,
-    q_gain_all,
-    ff_mach,
-    ff_alpha,
-    env_h0,
-    env_dh,
-    env,
-    mach_m0,
-    mach_dm,
-    mtab,
-    noise,
-    g_table,
-    g_coef,
-    gust_z,
-    ext,
-    dt,
-    t_max,
-    mach_final,
-    record_every,
-    n_record,
-    demand_m0,
-    demand_dm,
-    n_demand,
-):
-    """Integrate every run of the batch with classical RK4 at step ``dt`` until Mach ``mach_final``.
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def _fly(arrays, reals, counts, out, work):
+    """The loop of :func:`simulate_serial` over its runs, into ``out`` (summary, history, n_rec, demand).
 
-    Parameters
-    ----------
-    x0 : ndarray (R, N_STATE)
-        Initial states (actuator slots are set to the initial commands).
-    par_all : ndarray (R, N_PAR)
-        Rigid-body parameters per run (``P_MDOT`` is overwritten at every stage).
-    aero_mach, aero, polar_mach, polar, atm : ndarray
-        As :func:`spaceplane.kernels.rigidbody.rhs`.
-    cl_all : ndarray (R, N_CL)
-        Closed-loop scalars (:data:`CL_NAMES`).
-    sched_mach : ndarray (n,)
-    K_all : ndarray (R, n, 6)
-        K1..K6 at the design points.
-    q_mach : ndarray (nq,)
-    q_gain_all : ndarray (R, nq)
-        Q-controller gain [deg/kPa].
-    ff_mach, ff_alpha : ndarray (nf,)
-        Feed-forward angle of attack [rad] against Mach.
-    env_h0, env_dh : float
-    env : ndarray (3, n_h)
-        Gust intensity sigma [m/s], eq (12)'s and eq (13)'s altitude factors on a uniform altitude grid.
-    mach_m0, mach_dm : float
-    mtab : ndarray (2, n_m)
-        Eq (12)'s and eq (13)'s Mach factors on a uniform Mach grid.
-    noise : ndarray (R, (n_noise + 1) n_g)
-        The runs' gust noise (:func:`spaceplane.environment.gust_filters.gust_noise`, flattened):
-        row 0 starts the filters, row k + 1 drives step k; the step index wraps at n_noise.
-    g_table, g_coef : ndarray
-        The gust filters (:func:`spaceplane.environment.gust_filters.gust_filter_parameters`);
-        ``n_g`` states.
-    gust_z : ndarray (R, n_cell)
-        The paper's frozen gust: unit normals per cell of ``cl[C_CELL]`` metres.
-    ext : ndarray (n_ext, 3)
-        Extra surface commands per step (doublets); one row: held.
-    dt, t_max, mach_final : float
-    record_every, n_record : int
-    demand_m0, demand_dm : float
-        Mach bins of the demand envelope.
-    n_demand : int
-
-    Returns
-    -------
-    summary : ndarray (R, N_SUM)
-    history : ndarray (R, n_record, N_REC)
-    n_rec : ndarray (R,)
-    demand : ndarray (R, n_demand, 6)
-        Largest ``|command|`` [deg] per Mach bin (elevator about its trim, aileron, rudder), then 1 where
-        the surface was saturated at a step in that bin (elevator, aileron, rudder), else 0.
+    Compiled without numba's reference counting (``_nrt=False``): it allocates nothing, its arrays
+    (``work``: the scratch) made by :func:`simulate_serial`, which holds them for the call.
+    ``arrays``, ``reals``, ``counts``: the arguments of :func:`simulate_serial`, arrays, floats and
+    integers, in its order.
     """
+    (
+        x0,
+        par_all,
+        aero_mach,
+        aero,
+        polar_mach,
+        polar,
+        atm,
+        cl_all,
+        sched_mach,
+        K_all,
+        q_mach,
+        q_gain_all,
+        ff_mach,
+        ff_alpha,
+        env,
+        mtab,
+        noise,
+        g_table,
+        g_coef,
+        gust_z,
+        ext,
+    ) = arrays
+    env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm = reals
+    record_every, n_record, n_demand = counts
+    summary, history, n_rec, demand = out
+    kk, xs, x, par, aux, ctrl, sat, no_ext, gstate, gwork = work
     R = x0.shape[0]
     n = x0.shape[1]
-    summary = np.zeros((R, N_SUM))
-    history = np.full((R, n_record, N_REC), np.nan)
-    n_rec = np.zeros(R, dtype=np.int64)
-    demand = np.zeros((R, n_demand, 6))
+    ng = 0
+    for k in range(4):
+        ng += int(g_coef[k, gk.C_ORDER])
     for r in range(R):
         cl = cl_all[r]
-        par = par_all[r].copy()
+        for i in range(par.shape[0]):  # the run's own copies, and the scratch zeroed, for every run
+            par[i] = par_all[r, i]
         K = K_all[r]
         q_gain = q_gain_all[r]
-        x = x0[r].copy()
-        kk = np.zeros((4, n))
-        xs = np.zeros(n)
-        aux = np.zeros(N_AUX)
-        ctrl = np.zeros(rb.N_CTRL_WIND)
+        for i in range(n):
+            x[i] = x0[r, i]
+            xs[i] = 0.0
+            for j in range(4):
+                kk[j, i] = 0.0
+        aux[:] = 0.0
+        ctrl[:] = 0.0
+        sat[:] = 0.0
+        no_ext[:] = 0.0
+        gstate[:] = 0.0
+        gwork[:] = 0.0
         Q0 = cl[C_Q0]
         mode = cl[C_GUST]
         # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
         # the actuators at their commands without the extra ones
-        no_ext = np.zeros(3)
         if cl[C_QLOOP] > 0.5:
             _stage_called(
                 0.0,
@@ -751,15 +705,9 @@ def simulate_serial(
         max_b = 0.0
         max_f = 0.0
         max_q = 0.0
-        sat = np.zeros(3)
         prev_mach, prev_t = 0.0, 0.0
         done = False
         stop = False
-        ng = 0
-        for k in range(4):
-            ng += int(g_coef[k, gk.C_ORDER])
-        gstate = np.zeros(max(ng, 1))
-        gwork = np.empty(gk.N_WORK)  # the filters' scratch, once per run (not per step)
         nrows = noise.shape[1] // ng if ng > 0 else 1
         if mode == GUST_FILTERS:
             gk.init_gusts(gstate, noise[r], g_coef, 0, 0)
@@ -912,6 +860,147 @@ def simulate_serial(
         summary[r, 15] = x[rb.I_H]
         summary[r, 16] = x[rb.I_X]
         summary[r, 17] = x[rb.I_Y]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def simulate_serial(
+    x0,
+    par_all,
+    aero_mach,
+    aero,
+    polar_mach,
+    polar,
+    atm,
+    cl_all,
+    sched_mach,
+    K_all,
+    q_mach,
+    q_gain_all,
+    ff_mach,
+    ff_alpha,
+    env_h0,
+    env_dh,
+    env,
+    mach_m0,
+    mach_dm,
+    mtab,
+    noise,
+    g_table,
+    g_coef,
+    gust_z,
+    ext,
+    dt,
+    t_max,
+    mach_final,
+    record_every,
+    n_record,
+    demand_m0,
+    demand_dm,
+    n_demand,
+):
+    """Integrate every run of the batch with classical RK4 at step ``dt`` until Mach ``mach_final``.
+
+    Parameters
+    ----------
+    x0 : ndarray (R, N_STATE)
+        Initial states (actuator slots are set to the initial commands).
+    par_all : ndarray (R, N_PAR)
+        Rigid-body parameters per run (``P_MDOT`` is overwritten at every stage).
+    aero_mach, aero, polar_mach, polar, atm : ndarray
+        As :func:`spaceplane.kernels.rigidbody.rhs`.
+    cl_all : ndarray (R, N_CL)
+        Closed-loop scalars (:data:`CL_NAMES`).
+    sched_mach : ndarray (n,)
+    K_all : ndarray (R, n, 6)
+        K1..K6 at the design points.
+    q_mach : ndarray (nq,)
+    q_gain_all : ndarray (R, nq)
+        Q-controller gain [deg/kPa].
+    ff_mach, ff_alpha : ndarray (nf,)
+        Feed-forward angle of attack [rad] against Mach.
+    env_h0, env_dh : float
+    env : ndarray (3, n_h)
+        Gust intensity sigma [m/s], eq (12)'s and eq (13)'s altitude factors on a uniform altitude grid.
+    mach_m0, mach_dm : float
+    mtab : ndarray (2, n_m)
+        Eq (12)'s and eq (13)'s Mach factors on a uniform Mach grid.
+    noise : ndarray (R, (n_noise + 1) n_g)
+        The runs' gust noise (:func:`spaceplane.environment.gust_filters.gust_noise`, flattened):
+        row 0 starts the filters, row k + 1 drives step k; the step index wraps at n_noise.
+    g_table, g_coef : ndarray
+        The gust filters (:func:`spaceplane.environment.gust_filters.gust_filter_parameters`);
+        ``n_g`` states.
+    gust_z : ndarray (R, n_cell)
+        The paper's frozen gust: unit normals per cell of ``cl[C_CELL]`` metres.
+    ext : ndarray (n_ext, 3)
+        Extra surface commands per step (doublets); one row: held.
+    dt, t_max, mach_final : float
+    record_every, n_record : int
+    demand_m0, demand_dm : float
+        Mach bins of the demand envelope.
+    n_demand : int
+
+    Returns
+    -------
+    summary : ndarray (R, N_SUM)
+    history : ndarray (R, n_record, N_REC)
+    n_rec : ndarray (R,)
+    demand : ndarray (R, n_demand, 6)
+        Largest ``|command|`` [deg] per Mach bin (elevator about its trim, aileron, rudder), then 1 where
+        the surface was saturated at a step in that bin (elevator, aileron, rudder), else 0.
+    """
+    R = x0.shape[0]
+    n = x0.shape[1]
+    summary = np.zeros((R, N_SUM))
+    history = np.full((R, n_record, N_REC), np.nan)
+    n_rec = np.zeros(R, dtype=np.int64)
+    demand = np.zeros((R, n_demand, 6))
+    ng = 0
+    for k in range(4):
+        ng += int(g_coef[k, gk.C_ORDER])
+    # every array the loop uses is made here, once per batch: _fly, compiled without numba's reference
+    # counting, makes none (and counts none: the counts' atomic updates cost the loop half its time)
+    work = (
+        np.zeros((4, n)),  # the stages' derivatives
+        np.zeros(n),  # a stage's state
+        np.zeros(n),  # the run's state
+        np.zeros(par_all.shape[1]),  # its parameters (P_MDOT written at every stage)
+        np.zeros(N_AUX),
+        np.zeros(rb.N_CTRL_WIND),
+        np.zeros(3),  # saturated steps
+        np.zeros(3),  # no extra command
+        np.zeros(max(ng, 1)),  # gust filter states
+        np.zeros(gk.N_WORK),  # the filters' scratch
+    )
+    _fly(
+        (
+            x0,
+            par_all,
+            aero_mach,
+            aero,
+            polar_mach,
+            polar,
+            atm,
+            cl_all,
+            sched_mach,
+            K_all,
+            q_mach,
+            q_gain_all,
+            ff_mach,
+            ff_alpha,
+            env,
+            mtab,
+            noise,
+            g_table,
+            g_coef,
+            gust_z,
+            ext,
+        ),
+        (env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm),
+        (record_every, n_record, n_demand),
+        (summary, history, n_rec, demand),
+        work,
+    )
     return summary, history, n_rec, demand
 
 
