@@ -235,6 +235,7 @@ END_STATE_NAMES = SUM_NAMES[-4:]
 N_SUM = len(SUM_NAMES)
 N_AUX = 17
 DEG = math.pi / 180.0
+_N_CELLS = 5
 #: Why a run stopped short of the final Mach number: the summary's ``lost_cause`` is an index into
 #: this (0: it reached the final Mach number). The thresholds (LOST_*, of
 #: :mod:`spaceplane.kernels.stepping`) are checked at each step start in
@@ -248,11 +249,47 @@ LOST_CAUSES = (None, "alpha", "q", "beta", "phi", "altitude", "non-finite", "tim
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _lerp(grid, table, x):
+def _cell(grid, x, hint):
+    """:func:`~spaceplane.kernels.rigidbody._mach_cell` of ``x`` in a non-decreasing ``grid``, tried
+    first in the cell ``hint`` (the previous stage's: Mach moves by a cell at most per step).
+
+    The cell found there is the bisection's own (the one ``lo`` with ``grid[lo] <= x < grid[lo + 1]``),
+    so are ``lo, hi, f``; ``hint < 0``: the bisection.
+    """
+    n = grid.shape[0]
+    if hint >= 0 and hint < n - 1 and grid[hint] <= x and x < grid[hint + 1] and x > grid[0]:
+        return hint, hint + 1, (x - grid[hint]) / (grid[hint + 1] - grid[hint])
+    return rb._mach_cell(grid, x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _non_decreasing(grid):
+    """Whether ``grid`` never decreases (a cell hint of :func:`_cell` is then valid)."""
+    n = grid.shape[0]
+    i = 1
+    while i < n and grid[i] >= grid[i - 1]:
+        i += 1
+    return i >= n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _same(a, b):
+    """Whether two grids are equal element by element (their cells at one ``x`` are then one)."""
+    n = a.shape[0]
+    if n != b.shape[0]:
+        return False
+    i = 0
+    while i < n and a[i] == b[i]:
+        i += 1
+    return i == n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lerp(grid, table, x, lo, hi, f):
     """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends, and its slope
     d table / dx: zero where it is held beyond the ends, the end cell's on an end node (within 1e-9
-    of a cell: a flight starting on the first node climbs into the first cell)."""
-    lo, hi, f = rb._mach_cell(grid, x)
+    of a cell: a flight starting on the first node climbs into the first cell). ``lo, hi, f``: the
+    cell of ``x`` (:func:`~spaceplane.kernels.rigidbody._mach_cell`)."""
     value = table[lo] + f * (table[hi] - table[lo])
     n = grid.shape[0]
     if n < 2:
@@ -352,8 +389,15 @@ def _stage(
     ctrl,
     xdot,
     aux,
+    cells,
 ):
-    """Closed-loop derivatives of one run at one stage; ``aux`` gets the recorded algebraic values."""
+    """Closed-loop derivatives of one run at one stage; ``aux`` gets the recorded algebraic values.
+
+    ``cells`` (int, :data:`_N_CELLS`): the feed-forward's Mach cell, a hint for the next stage
+    (:func:`_cell`; -1: none), then 1 where ``q_mach``, ``polar_mach``, ``aero_mach`` equal
+    ``sched_mach`` (one cell for all), then 1 for the values only the recorder reads too
+    (``aux[14]``, the pitch angle). One array: a call of 30 arguments or fewer is one numba can inline.
+    """
     h = rb.air_altitude(x, par)
     u = x[rb.I_U]
     v = x[rb.I_V]
@@ -363,7 +407,7 @@ def _stage(
     c21 = 2.0 * (e2 * e3 + e0 * e1) / nq2
     c22 = (e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3) / nq2
     phi = math.atan2(c21, c22)
-    rho, asnd = rb.atmosphere(atm, par, h)
+    rho, asnd = rb.air_data(atm, par, h)  # and the rigid body's, passed on below
     V = math.sqrt(u * u + v * v + w * w)
     mach = V / asnd
     Q = 0.5 * rho * V * V
@@ -373,8 +417,15 @@ def _stage(
     lo, hi, f = rb._mach_cell(sched_mach, mach)
     # dynamic-pressure controller (eq A3-1) or a held alpha
     if cl[C_QLOOP] > 0.5:
-        Kq, Kq_m = _lerp(q_mach, q_gain, mach)  # and their slopes in Mach, for alpha_c's rate below
-        a_ff, a_ff_m = _lerp(ff_mach, ff_alpha, mach)
+        if cells[1] != 0:
+            qlo, qhi, qf = lo, hi, f
+        else:
+            qlo, qhi, qf = rb._mach_cell(q_mach, mach)
+        Kq, Kq_m = _lerp(q_mach, q_gain, mach, qlo, qhi, qf)  # and their slopes in Mach, for alpha_c's rate below
+        flo, fhi, ff = _cell(ff_mach, mach, cells[0])
+        if cells[0] >= 0:
+            cells[0] = flo
+        a_ff, a_ff_m = _lerp(ff_mach, ff_alpha, mach, flo, fhi, ff)
         alpha_c = Kq * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff
     else:
         alpha_c = cl[C_AHOLD]
@@ -399,7 +450,10 @@ def _stage(
     # + C_m,q q_ref c / 2V + C_m,de delta_trim = 0.
     q_ref = 0.0
     if cl[C_QLOOP] > 0.5:
-        plo, phh, fp = rb._mach_cell(polar_mach, mach)
+        if cells[2] != 0:
+            plo, phh, fp = lo, hi, f
+        else:
+            plo, phh, fp = rb._mach_cell(polar_mach, mach)
         nc = polar.shape[1] // 2
         ad = alpha_c / DEG
         cd_c = 0.0
@@ -428,7 +482,10 @@ def _stage(
         kq = Kq * DEG / 1000.0
         q_ref += (Kq_m * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff_m) * mach_dot + kq * q_dot
     # trim deflection at (alpha_c, q_ref), with the Mach rows the rigid body uses
-    la, ha, fa = rb._mach_cell(aero_mach, mach)
+    if cells[3] != 0:
+        la, ha, fa = lo, hi, f
+    else:
+        la, ha, fa = rb._mach_cell(aero_mach, mach)
     cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])
     cma = aero[la, rb.A_CM_ALPHA] + fa * (aero[ha, rb.A_CM_ALPHA] - aero[la, rb.A_CM_ALPHA])
     cmq = aero[la, rb.A_CM_Q] + fa * (aero[ha, rb.A_CM_Q] - aero[la, rb.A_CM_Q])
@@ -461,12 +518,11 @@ def _stage(
     ctrl[6] = wg
     ctrl[7] = pg if lateral else 0.0
     ctrl[8] = de_trim
-    rb.rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot)
+    rb.rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd)
     # the rigid-body kernel leaves the extra slots at zero; fill them
     xdot[I_DE] = dd_e
     xdot[I_DA] = dd_a
     xdot[I_DR] = dd_r
-    c20 = 2.0 * (e1 * e3 - e0 * e2) / nq2
     c00 = (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3) / nq2
     c01 = 2.0 * (e1 * e2 - e0 * e3) / nq2
     c02 = 2.0 * (e1 * e3 + e0 * e2) / nq2
@@ -491,7 +547,9 @@ def _stage(
     aux[11] = 1.0 if s_e else 0.0
     aux[12] = 1.0 if s_a else 0.0
     aux[13] = 1.0 if s_r else 0.0
-    aux[14] = -math.asin(min(max(c20, -1.0), 1.0))
+    if cells[4] != 0:
+        c20 = 2.0 * (e1 * e3 - e0 * e2) / nq2
+        aux[14] = -math.asin(min(max(c20, -1.0), 1.0))
     aux[15] = V
     aux[16] = q_ref
 
@@ -527,6 +585,7 @@ def _stage_called(
     ctrl,
     xdot,
     aux,
+    cells,
 ):
     """:func:`_stage` as a called function, for the two evaluations before a run's first step.
 
@@ -565,6 +624,7 @@ def _stage_called(
         ctrl,
         xdot,
         aux,
+        cells,
     )
 
 
@@ -603,12 +663,18 @@ def _fly(arrays, reals, counts, out, work):
     env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm = reals
     record_every, n_record, n_demand = counts
     summary, history, n_rec, demand = out
-    kk, xs, x, par, aux, ctrl, sat, no_ext, gstate, gwork = work
+    kk, xs, x, par, aux, ctrl, sat, no_ext, gstate, gwork, cells = work
     R = x0.shape[0]
     n = x0.shape[1]
     ng = 0
     for k in range(4):
         ng += int(g_coef[k, gk.C_ORDER])
+    # Mach cells: one for the grids equal to the schedule's; the feed-forward's (the longest) hunted
+    # from the previous stage's cell, where its grid allows (the same cells as the bisection)
+    same_q = _same(q_mach, sched_mach)
+    same_p = _same(polar_mach, sched_mach)
+    same_a = _same(aero_mach, sched_mach)
+    ff_hunt = _non_decreasing(ff_mach)
     for r in range(R):
         cl = cl_all[r]
         for i in range(par.shape[0]):  # the run's own copies, and the scratch zeroed, for every run
@@ -626,6 +692,11 @@ def _fly(arrays, reals, counts, out, work):
         no_ext[:] = 0.0
         gstate[:] = 0.0
         gwork[:] = 0.0
+        cells[0] = 0 if ff_hunt else -1
+        cells[1] = 1 if same_q else 0
+        cells[2] = 1 if same_p else 0
+        cells[3] = 1 if same_a else 0
+        cells[4] = 1  # the first two evaluations: everything
         Q0 = cl[C_Q0]
         mode = cl[C_GUST]
         # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
@@ -661,6 +732,7 @@ def _fly(arrays, reals, counts, out, work):
                 ctrl,
                 kk[0],
                 aux,
+                cells,
             )
             x[rb.I_Q] = aux[16]
         _stage_called(
@@ -693,6 +765,7 @@ def _fly(arrays, reals, counts, out, work):
             ctrl,
             kk[0],
             aux,
+            cells,
         )
         for j in range(3):
             lim = cl[C_POS + j]
@@ -744,6 +817,7 @@ def _fly(arrays, reals, counts, out, work):
                     ts = t + wgt
                     for i in range(n):
                         xs[i] = x[i] + wgt * kk[sg - 1, i]
+                cells[4] = 1 if sg == 0 else 0
                 _stage(
                     ts,
                     xs,
@@ -774,6 +848,7 @@ def _fly(arrays, reals, counts, out, work):
                     ctrl,
                     kk[sg],
                     aux,
+                    cells,
                 )
                 if sg > 0:
                     continue
@@ -971,6 +1046,7 @@ def simulate_serial(
         np.zeros(3),  # no extra command
         np.zeros(max(ng, 1)),  # gust filter states
         np.zeros(gk.N_WORK),  # the filters' scratch
+        np.zeros(_N_CELLS, dtype=np.int64),
     )
     _fly(
         (

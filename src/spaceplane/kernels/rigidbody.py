@@ -182,7 +182,9 @@ __all__ = [
     "air_altitude",
     "inertial_speed",
     "rhs",
+    "rhs_air",
     "rk4",
+    "air_data",
     "atmosphere",
     "atmosphere_slopes",
     "rhs_rows",
@@ -428,6 +430,24 @@ def rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot):
     atm : ndarray, shape (N_ATM, n_nodes)
     xdot : ndarray, like ``x``
     """
+    rho, asnd = air_data(atm, par, air_altitude(x, par))
+    rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd):
+    """:func:`rhs` given the density and speed of sound at :func:`air_altitude` (:func:`air_data`).
+
+    For a caller that has them already (the closed loop reads them for its controllers): the same
+    derivatives, bit for bit, without evaluating the atmosphere a second time.
+
+    Parameters
+    ----------
+    x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot : ndarray
+        As :func:`rhs`.
+    rho, asnd : float or complex
+        ``air_data(atm, par, air_altitude(x, par))``.
+    """
     h = x[I_H]
     u = x[I_U]
     v = x[I_V]
@@ -529,9 +549,8 @@ def rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot):
         gby = g * C21
         gbz = g * C22
 
-    # Atmosphere and air data: the air-relative velocity and roll rate (gusts in ctrl[4:8]).
-    rho = np.exp(par[P_LNRHO_OFF] + _hermite(atm, 0, par[P_ATM_H0], par[P_ATM_DH], hair))
-    asnd = par[P_A_SCALE] * _hermite(atm, 2, par[P_ATM_H0], par[P_ATM_DH], hair)
+    # Air data (rho, asnd of the atmosphere at hair, given): the air-relative velocity and roll rate
+    # (gusts in ctrl[4:8]).
     ua = u
     va = v
     wa = w
@@ -694,6 +713,22 @@ def rk4(x0, dt, n_steps, record_every, ctrl_values, par, aero_mach, aero, polar_
     return out
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def air_data(atm, par, h):
+    """Density [kg/m^3] and speed of sound [m/s] at ``h``, as :func:`rhs` computes them (inlined).
+
+    Parameters
+    ----------
+    atm : ndarray, shape (N_ATM, n_nodes)
+    par : ndarray, shape (N_PAR,)
+    h : float or complex
+        Altitude [m].
+    """
+    rho = np.exp(par[P_LNRHO_OFF] + _hermite(atm, 0, par[P_ATM_H0], par[P_ATM_DH], h))
+    a = par[P_A_SCALE] * _hermite(atm, 2, par[P_ATM_H0], par[P_ATM_DH], h)
+    return rho, a
+
+
 @njit(cache=True, error_model="numpy")
 def atmosphere(atm, par, h):
     """Density [kg/m^3] and speed of sound [m/s] at ``h`` exactly as :func:`rhs` computes them.
@@ -705,9 +740,7 @@ def atmosphere(atm, par, h):
     h : float
         Altitude [m].
     """
-    rho = np.exp(par[P_LNRHO_OFF] + _hermite(atm, 0, par[P_ATM_H0], par[P_ATM_DH], h))
-    a = par[P_A_SCALE] * _hermite(atm, 2, par[P_ATM_H0], par[P_ATM_DH], h)
-    return rho, a
+    return air_data(atm, par, h)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
