@@ -243,6 +243,111 @@ def _gust(mode, y, r, V, gust_z, cell_m, field, field_dx, sigma):
     return sigma * ((1.0 - f) * field[r, i0] + f * field[r, i1]) / V
 
 
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _fly_run(r, mod, runs, stepping, y, kk, tmp, aux, Ast, bst, cst, kst, summary, history, n_rec):
+    """Run ``r`` of :func:`simulate_batch` from its state ``y`` (advanced in place), into its rows of
+    ``summary``, ``history`` and ``n_rec``; ``kk`` ... ``kst``: its scratch.
+
+    Compiled without numba's reference counting (``_nrt=False``): it allocates nothing (the caller
+    makes the run's arrays), so the stages bind their arrays without atomic count updates.
+    """
+    dt, t_max, mach_final = stepping.dt, stepping.t_max, stepping.mach_final
+    record_every, n_record = stepping.record_every, stepping.n_record
+    atm_h0, atm_dh, atm = mod.atm_h0, mod.atm_dh, mod.atm
+    Q0 = mod.Q0
+    t = 0.0
+    step = 0
+    max_de = 0.0
+    max_dq = 0.0
+    max_at = 0.0
+    max_da = 0.0
+    done = 0.0
+    prev_mach, prev_t = 0.0, 0.0
+    stop = False
+    while t < t_max and not stop:
+        # gust held over the step, evaluated at the step start (eq 34); matrices of eq (35) too
+        # (intensity and speed of sound only: no density needed here)
+        ih, fh = _uniform_cell(atm_h0, atm_dh, atm.shape[1], y[3])
+        sig = atm[2, ih] + fh * (atm[2, ih + 1] - atm[2, ih])
+        a_snd = atm[1, ih] + fh * (atm[1, ih + 1] - atm[1, ih])
+        V_est = y[0] + y[7]  # cos(alpha) ~ 1: the gust's 1/V to 1e-3 of du/V
+        at = _gust(
+            stepping.gust_mode, y, r, V_est, runs.gust_z, stepping.cell_m, runs.gust_field, stepping.field_dx, sig
+        )
+        _schedule(r, runs, mod.design_mach, V_est / a_snd, Ast, bst, cst, kst)
+        # classical RK4; one call site of the right-hand side
+        for sg in range(4):
+            if sg == 0:
+                ts = t
+                for i in range(N_STATE):
+                    tmp[i] = y[i]
+            elif sg < 3:
+                ts = t + 0.5 * dt
+                for i in range(N_STATE):
+                    tmp[i] = y[i] + 0.5 * dt * kk[sg - 1, i]
+            else:
+                ts = t + dt
+                for i in range(N_STATE):
+                    tmp[i] = y[i] + dt * kk[2, i]
+            _rates(ts, tmp, at, r, Ast, bst, cst, kst, mod, runs, kk[sg], aux)
+            if sg > 0:
+                continue
+            # record and summarise at the step start
+            mach = aux[0]
+            de_deg = aux[3] / DEG
+            dq_pct = abs(aux[4] - Q0) / Q0 * 100.0
+            if abs(de_deg) > max_de:
+                max_de = abs(de_deg)
+            if dq_pct > max_dq:
+                max_dq = dq_pct
+            if abs(at) / DEG > max_at:
+                max_at = abs(at) / DEG
+            if abs(y[5]) / DEG > max_da:
+                max_da = abs(y[5]) / DEG
+            if step % record_every == 0 and n_rec[r] < n_record:
+                j = n_rec[r]
+                row = history[r, j]
+                row[0] = t
+                row[1] = aux[6]
+                row[2] = aux[7] / DEG
+                row[3] = mach
+                row[4] = aux[1] / DEG
+                row[5] = aux[2] / DEG
+                row[6] = y[3]
+                row[7] = y[4]
+                row[8] = at / DEG
+                row[9] = de_deg
+                row[10] = aux[4]
+                row[11] = y[7]
+                row[12] = y[8] / DEG
+                row[13] = y[5] / DEG
+                row[14] = y[6] / DEG
+                row[15] = y[2]
+                row[16] = aux[5]
+                n_rec[r] = j + 1
+            lost = not (
+                abs(y[5]) < LOST_ALPHA_RAD and abs(y[6]) < LOST_Q_RADPS and y[3] > LOST_H_M and math.isfinite(y[0])
+            )
+            end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, lost, prev_mach, prev_t)
+            prev_mach, prev_t = mach, t  # for the next step's crossing
+            if end != GO_ON:
+                summary[r, 0] = t_end
+                summary[r, 1] = m_end
+                done = 1.0 if end == REACHED else 0.0
+                stop = True
+                break
+        if stop:
+            break
+        t, step = rk4_step(y, kk, t, dt, step, N_STATE)
+    if done == 0.0 and summary[r, 0] == 0.0:
+        summary[r, 0] = t
+    summary[r, 2] = max_de
+    summary[r, 3] = max_dq
+    summary[r, 4] = max_at
+    summary[r, 5] = max_da
+    summary[r, 6] = done
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def simulate_batch(mod, runs, stepping):
     """Integrate every run of the batch with classical RK4 at step ``stepping.dt`` until Mach ``stepping.mach_final``.
@@ -260,10 +365,7 @@ def simulate_batch(mod, runs, stepping):
     """
     y0 = runs.y0
     R = y0.shape[0]
-    dt, t_max, mach_final = stepping.dt, stepping.t_max, stepping.mach_final
-    record_every, n_record = stepping.record_every, stepping.n_record
-    atm_h0, atm_dh, atm = mod.atm_h0, mod.atm_dh, mod.atm
-    Q0 = mod.Q0
+    n_record = stepping.n_record
     summary = np.zeros((R, N_SUM))
     history = np.full((R, n_record, N_REC), np.nan)
     n_rec = np.zeros(R, dtype=np.int64)
@@ -276,95 +378,5 @@ def simulate_batch(mod, runs, stepping):
         bst = np.zeros(4)
         cst = np.zeros(4)
         kst = np.zeros(2)
-        t = 0.0
-        step = 0
-        max_de = 0.0
-        max_dq = 0.0
-        max_at = 0.0
-        max_da = 0.0
-        done = 0.0
-        prev_mach, prev_t = 0.0, 0.0
-        stop = False
-        while t < t_max and not stop:
-            # gust held over the step, evaluated at the step start (eq 34); matrices of eq (35) too
-            # (intensity and speed of sound only: no density needed here)
-            ih, fh = _uniform_cell(atm_h0, atm_dh, atm.shape[1], y[3])
-            sig = atm[2, ih] + fh * (atm[2, ih + 1] - atm[2, ih])
-            a_snd = atm[1, ih] + fh * (atm[1, ih + 1] - atm[1, ih])
-            V_est = y[0] + y[7]  # cos(alpha) ~ 1: the gust's 1/V to 1e-3 of du/V
-            at = _gust(
-                stepping.gust_mode, y, r, V_est, runs.gust_z, stepping.cell_m, runs.gust_field, stepping.field_dx, sig
-            )
-            _schedule(r, runs, mod.design_mach, V_est / a_snd, Ast, bst, cst, kst)
-            # classical RK4; one call site of the right-hand side
-            for sg in range(4):
-                if sg == 0:
-                    ts = t
-                    for i in range(N_STATE):
-                        tmp[i] = y[i]
-                elif sg < 3:
-                    ts = t + 0.5 * dt
-                    for i in range(N_STATE):
-                        tmp[i] = y[i] + 0.5 * dt * kk[sg - 1, i]
-                else:
-                    ts = t + dt
-                    for i in range(N_STATE):
-                        tmp[i] = y[i] + dt * kk[2, i]
-                _rates(ts, tmp, at, r, Ast, bst, cst, kst, mod, runs, kk[sg], aux)
-                if sg > 0:
-                    continue
-                # record and summarise at the step start
-                mach = aux[0]
-                de_deg = aux[3] / DEG
-                dq_pct = abs(aux[4] - Q0) / Q0 * 100.0
-                if abs(de_deg) > max_de:
-                    max_de = abs(de_deg)
-                if dq_pct > max_dq:
-                    max_dq = dq_pct
-                if abs(at) / DEG > max_at:
-                    max_at = abs(at) / DEG
-                if abs(y[5]) / DEG > max_da:
-                    max_da = abs(y[5]) / DEG
-                if step % record_every == 0 and n_rec[r] < n_record:
-                    j = n_rec[r]
-                    row = history[r, j]
-                    row[0] = t
-                    row[1] = aux[6]
-                    row[2] = aux[7] / DEG
-                    row[3] = mach
-                    row[4] = aux[1] / DEG
-                    row[5] = aux[2] / DEG
-                    row[6] = y[3]
-                    row[7] = y[4]
-                    row[8] = at / DEG
-                    row[9] = de_deg
-                    row[10] = aux[4]
-                    row[11] = y[7]
-                    row[12] = y[8] / DEG
-                    row[13] = y[5] / DEG
-                    row[14] = y[6] / DEG
-                    row[15] = y[2]
-                    row[16] = aux[5]
-                    n_rec[r] = j + 1
-                lost = not (
-                    abs(y[5]) < LOST_ALPHA_RAD and abs(y[6]) < LOST_Q_RADPS and y[3] > LOST_H_M and math.isfinite(y[0])
-                )
-                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, lost, prev_mach, prev_t)
-                prev_mach, prev_t = mach, t  # for the next step's crossing
-                if end != GO_ON:
-                    summary[r, 0] = t_end
-                    summary[r, 1] = m_end
-                    done = 1.0 if end == REACHED else 0.0
-                    stop = True
-                    break
-            if stop:
-                break
-            t, step = rk4_step(y, kk, t, dt, step, N_STATE)
-        if done == 0.0 and summary[r, 0] == 0.0:
-            summary[r, 0] = t
-        summary[r, 2] = max_de
-        summary[r, 3] = max_dq
-        summary[r, 4] = max_at
-        summary[r, 5] = max_da
-        summary[r, 6] = done
+        _fly_run(r, mod, runs, stepping, y, kk, tmp, aux, Ast, bst, cst, kst, summary, history, n_rec)
     return summary, history, n_rec
