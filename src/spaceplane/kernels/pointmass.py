@@ -55,6 +55,7 @@ __all__ = [
     "ramped_thrust",
     "separable_rational",
     "point_mass_rates",
+    "point_mass_rates_sc",
     "dynamic_pressure_rate",
     "flight_state",
     "CONVERGED",
@@ -363,8 +364,23 @@ def point_mass_rates(thrust, alpha, CD, CL, isp, V, nu, m, Q, S, g, R):
     S, g, R : float
         Reference area [m^2], gravity [m/s^2], planet radius [m].
     """
-    sa, ca = np.sin(alpha), np.cos(alpha)
-    sn, cn = np.sin(nu), np.cos(nu)
+    return point_mass_rates_sc(
+        thrust, np.sin(alpha), np.cos(alpha), CD, CL, isp, V, np.sin(nu), np.cos(nu), m, Q, S, g, R
+    )
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def point_mass_rates_sc(thrust, sa, ca, CD, CL, isp, V, sn, cn, m, Q, S, g, R):
+    """:func:`point_mass_rates` given the sines and cosines of alpha and nu (``sa, ca, sn, cn``), for
+    a caller that has one of them already: the same operations on the same values.
+
+    Parameters
+    ----------
+    thrust, CD, CL, isp, V, m, Q, S, g, R : float or complex
+        As :func:`point_mass_rates`.
+    sa, ca, sn, cn : float or complex
+        ``sin(alpha), cos(alpha), sin(nu), cos(nu)``.
+    """
     QS = Q * S
     Vdot = (thrust * ca - QS * CD) / m - g * sn
     nudot = (thrust * sa + QS * CL) / (m * V) + (V / R - g / V) * cn

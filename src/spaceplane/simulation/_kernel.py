@@ -20,7 +20,7 @@ import numpy as np
 from numba import prange
 
 from spaceplane.kernels.cachedir import njit
-from spaceplane.kernels.pointmass import PolarTable, cell, point_mass_rates, polar, ramped_thrust
+from spaceplane.kernels.pointmass import PolarTable, cell, point_mass_rates, point_mass_rates_sc, polar, ramped_thrust
 from spaceplane.kernels.stepping import (
     GO_ON,
     LOST_ALPHA_RAD,
@@ -172,11 +172,13 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     V = V0 + du
     alpha = 0.0
     ca = 1.0
+    cac = 1.0  # cos(alpha_c), for the point mass at alpha_c below
     for _ in range(2):
         alpha = kq * (0.5 * rho * V * V - mod.Q0) + a_ff + da
         ca = math.cos(alpha)
         if mod.pm_at_alpha_c > 0.5:
-            V = (V0 * math.cos(alpha - da) + du) / ca
+            cac = math.cos(alpha - da)
+            V = (V0 * cac + du) / ca
         else:
             V = V0 + du / ca
     Q = 0.5 * rho * V * V
@@ -197,8 +199,22 @@ def _rates(t, y, dat_alpha_turb, r, Ast, bst, cst, kst, mod, runs, out, aux):
     # comes from u and alpha exactly, (V0 cos alpha_c + d_u) / cos alpha (eq 44 lacks V0 tan(alpha_c) d_alpha).
     if mod.pm_at_alpha_c > 0.5:
         CD, CL = polar(PolarTable(mod.polar_mach, mod.polar_cd, mod.polar_cl), mach, alpha_c / DEG)
-        Vd, nud, md, _, _ = point_mass_rates(
-            T, alpha_c, CD * runs.drag_scale[r], CL, isp_h * isp_m, V0, nu0, m, 0.5 * rho * V0 * V0, mod.S, mod.g, mod.R
+        # the loop's last cos(alpha - da) is cos(alpha_c): passed on, not evaluated again
+        Vd, nud, md, _, _ = point_mass_rates_sc(
+            T,
+            np.sin(alpha_c),
+            cac,
+            CD * runs.drag_scale[r],
+            CL,
+            isp_h * isp_m,
+            V0,
+            np.sin(nu0),
+            np.cos(nu0),
+            m,
+            0.5 * rho * V0 * V0,
+            mod.S,
+            mod.g,
+            mod.R,
         )
         hd, xd = V * math.sin(nu), V * math.cos(nu)
     else:
