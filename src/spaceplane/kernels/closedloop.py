@@ -235,6 +235,7 @@ END_STATE_NAMES = SUM_NAMES[-4:]
 N_SUM = len(SUM_NAMES)
 N_AUX = 17
 DEG = math.pi / 180.0
+_N_CELLS = 5
 #: Why a run stopped short of the final Mach number: the summary's ``lost_cause`` is an index into
 #: this (0: it reached the final Mach number). The thresholds (LOST_*, of
 #: :mod:`spaceplane.kernels.stepping`) are checked at each step start in
@@ -248,11 +249,47 @@ LOST_CAUSES = (None, "alpha", "q", "beta", "phi", "altitude", "non-finite", "tim
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _lerp(grid, table, x):
+def _cell(grid, x, hint):
+    """:func:`~spaceplane.kernels.rigidbody._mach_cell` of ``x`` in a non-decreasing ``grid``, tried
+    first in the cell ``hint`` (the previous stage's: Mach moves by a cell at most per step).
+
+    The cell found there is the bisection's own (the one ``lo`` with ``grid[lo] <= x < grid[lo + 1]``),
+    so are ``lo, hi, f``; ``hint < 0``: the bisection.
+    """
+    n = grid.shape[0]
+    if hint >= 0 and hint < n - 1 and grid[hint] <= x and x < grid[hint + 1] and x > grid[0]:
+        return hint, hint + 1, (x - grid[hint]) / (grid[hint + 1] - grid[hint])
+    return rb._mach_cell(grid, x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _non_decreasing(grid):
+    """Whether ``grid`` never decreases (a cell hint of :func:`_cell` is then valid)."""
+    n = grid.shape[0]
+    i = 1
+    while i < n and grid[i] >= grid[i - 1]:
+        i += 1
+    return i >= n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _same(a, b):
+    """Whether two grids are equal element by element (their cells at one ``x`` are then one)."""
+    n = a.shape[0]
+    if n != b.shape[0]:
+        return False
+    i = 0
+    while i < n and a[i] == b[i]:
+        i += 1
+    return i == n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lerp(grid, table, x, lo, hi, f):
     """Linear interpolation of ``table`` (rows on ``grid``) at ``x``, held at the ends, and its slope
     d table / dx: zero where it is held beyond the ends, the end cell's on an end node (within 1e-9
-    of a cell: a flight starting on the first node climbs into the first cell)."""
-    lo, hi, f = rb._mach_cell(grid, x)
+    of a cell: a flight starting on the first node climbs into the first cell). ``lo, hi, f``: the
+    cell of ``x`` (:func:`~spaceplane.kernels.rigidbody._mach_cell`)."""
     value = table[lo] + f * (table[hi] - table[lo])
     n = grid.shape[0]
     if n < 2:
@@ -352,8 +389,15 @@ def _stage(
     ctrl,
     xdot,
     aux,
+    cells,
 ):
-    """Closed-loop derivatives of one run at one stage; ``aux`` gets the recorded algebraic values."""
+    """Closed-loop derivatives of one run at one stage; ``aux`` gets the recorded algebraic values.
+
+    ``cells`` (int, :data:`_N_CELLS`): the feed-forward's Mach cell, a hint for the next stage
+    (:func:`_cell`; -1: none), then 1 where ``q_mach``, ``polar_mach``, ``aero_mach`` equal
+    ``sched_mach`` (one cell for all), then 1 for the values only the recorder reads too
+    (``aux[14]``, the pitch angle). One array: a call of 30 arguments or fewer is one numba can inline.
+    """
     h = rb.air_altitude(x, par)
     u = x[rb.I_U]
     v = x[rb.I_V]
@@ -363,7 +407,7 @@ def _stage(
     c21 = 2.0 * (e2 * e3 + e0 * e1) / nq2
     c22 = (e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3) / nq2
     phi = math.atan2(c21, c22)
-    rho, asnd = rb.atmosphere(atm, par, h)
+    rho, asnd = rb.air_data(atm, par, h)  # and the rigid body's, passed on below
     V = math.sqrt(u * u + v * v + w * w)
     mach = V / asnd
     Q = 0.5 * rho * V * V
@@ -373,8 +417,15 @@ def _stage(
     lo, hi, f = rb._mach_cell(sched_mach, mach)
     # dynamic-pressure controller (eq A3-1) or a held alpha
     if cl[C_QLOOP] > 0.5:
-        Kq, Kq_m = _lerp(q_mach, q_gain, mach)  # and their slopes in Mach, for alpha_c's rate below
-        a_ff, a_ff_m = _lerp(ff_mach, ff_alpha, mach)
+        if cells[1] != 0:
+            qlo, qhi, qf = lo, hi, f
+        else:
+            qlo, qhi, qf = rb._mach_cell(q_mach, mach)
+        Kq, Kq_m = _lerp(q_mach, q_gain, mach, qlo, qhi, qf)  # and their slopes in Mach, for alpha_c's rate below
+        flo, fhi, ff = _cell(ff_mach, mach, cells[0])
+        if cells[0] >= 0:
+            cells[0] = flo
+        a_ff, a_ff_m = _lerp(ff_mach, ff_alpha, mach, flo, fhi, ff)
         alpha_c = Kq * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff
     else:
         alpha_c = cl[C_AHOLD]
@@ -399,7 +450,10 @@ def _stage(
     # + C_m,q q_ref c / 2V + C_m,de delta_trim = 0.
     q_ref = 0.0
     if cl[C_QLOOP] > 0.5:
-        plo, phh, fp = rb._mach_cell(polar_mach, mach)
+        if cells[2] != 0:
+            plo, phh, fp = lo, hi, f
+        else:
+            plo, phh, fp = rb._mach_cell(polar_mach, mach)
         nc = polar.shape[1] // 2
         ad = alpha_c / DEG
         cd_c = 0.0
@@ -428,7 +482,10 @@ def _stage(
         kq = Kq * DEG / 1000.0
         q_ref += (Kq_m * DEG / 1000.0 * (Q - cl[C_Q0]) + a_ff_m) * mach_dot + kq * q_dot
     # trim deflection at (alpha_c, q_ref), with the Mach rows the rigid body uses
-    la, ha, fa = rb._mach_cell(aero_mach, mach)
+    if cells[3] != 0:
+        la, ha, fa = lo, hi, f
+    else:
+        la, ha, fa = rb._mach_cell(aero_mach, mach)
     cm0 = aero[la, rb.A_CM0] + fa * (aero[ha, rb.A_CM0] - aero[la, rb.A_CM0])
     cma = aero[la, rb.A_CM_ALPHA] + fa * (aero[ha, rb.A_CM_ALPHA] - aero[la, rb.A_CM_ALPHA])
     cmq = aero[la, rb.A_CM_Q] + fa * (aero[ha, rb.A_CM_Q] - aero[la, rb.A_CM_Q])
@@ -461,12 +518,11 @@ def _stage(
     ctrl[6] = wg
     ctrl[7] = pg if lateral else 0.0
     ctrl[8] = de_trim
-    rb.rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot)
+    rb.rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd)
     # the rigid-body kernel leaves the extra slots at zero; fill them
     xdot[I_DE] = dd_e
     xdot[I_DA] = dd_a
     xdot[I_DR] = dd_r
-    c20 = 2.0 * (e1 * e3 - e0 * e2) / nq2
     c00 = (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3) / nq2
     c01 = 2.0 * (e1 * e2 - e0 * e3) / nq2
     c02 = 2.0 * (e1 * e3 + e0 * e2) / nq2
@@ -491,12 +547,14 @@ def _stage(
     aux[11] = 1.0 if s_e else 0.0
     aux[12] = 1.0 if s_a else 0.0
     aux[13] = 1.0 if s_r else 0.0
-    aux[14] = -math.asin(min(max(c20, -1.0), 1.0))
+    if cells[4] != 0:
+        c20 = 2.0 * (e1 * e3 - e0 * e2) / nq2
+        aux[14] = -math.asin(min(max(c20, -1.0), 1.0))
     aux[15] = V
     aux[16] = q_ref
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _stage_called(
     t,
     x,
@@ -527,6 +585,7 @@ def _stage_called(
     ctrl,
     xdot,
     aux,
+    cells,
 ):
     """:func:`_stage` as a called function, for the two evaluations before a run's first step.
 
@@ -565,7 +624,317 @@ def _stage_called(
         ctrl,
         xdot,
         aux,
+        cells,
     )
+
+
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def _fly(arrays, reals, counts, out, work):
+    """The loop of :func:`simulate_serial` over its runs, into ``out`` (summary, history, n_rec, demand).
+
+    Compiled without numba's reference counting (``_nrt=False``): it allocates nothing, its arrays
+    (``work``: the scratch) made by :func:`simulate_serial`, which holds them for the call.
+    ``arrays``, ``reals``, ``counts``: the arguments of :func:`simulate_serial`, arrays, floats and
+    integers, in its order.
+    """
+    (
+        x0,
+        par_all,
+        aero_mach,
+        aero,
+        polar_mach,
+        polar,
+        atm,
+        cl_all,
+        sched_mach,
+        K_all,
+        q_mach,
+        q_gain_all,
+        ff_mach,
+        ff_alpha,
+        env,
+        mtab,
+        noise,
+        g_table,
+        g_coef,
+        gust_z,
+        ext,
+    ) = arrays
+    env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm = reals
+    record_every, n_record, n_demand = counts
+    summary, history, n_rec, demand = out
+    kk, xs, x, par, aux, ctrl, sat, no_ext, gstate, gwork, cells = work
+    R = x0.shape[0]
+    n = x0.shape[1]
+    ng = 0
+    for k in range(4):
+        ng += int(g_coef[k, gk.C_ORDER])
+    # Mach cells: one for the grids equal to the schedule's; the feed-forward's (the longest) hunted
+    # from the previous stage's cell, where its grid allows (the same cells as the bisection)
+    same_q = _same(q_mach, sched_mach)
+    same_p = _same(polar_mach, sched_mach)
+    same_a = _same(aero_mach, sched_mach)
+    ff_hunt = _non_decreasing(ff_mach)
+    for r in range(R):
+        cl = cl_all[r]
+        for i in range(par.shape[0]):  # the run's own copies, and the scratch zeroed, for every run
+            par[i] = par_all[r, i]
+        K = K_all[r]
+        q_gain = q_gain_all[r]
+        for i in range(n):
+            x[i] = x0[r, i]
+            xs[i] = 0.0
+            for j in range(4):
+                kk[j, i] = 0.0
+        aux[:] = 0.0
+        ctrl[:] = 0.0
+        sat[:] = 0.0
+        no_ext[:] = 0.0
+        gstate[:] = 0.0
+        gwork[:] = 0.0
+        cells[0] = 0 if ff_hunt else -1
+        cells[1] = 1 if same_q else 0
+        cells[2] = 1 if same_p else 0
+        cells[3] = 1 if same_a else 0
+        cells[4] = 1  # the first two evaluations: everything
+        Q0 = cl[C_Q0]
+        mode = cl[C_GUST]
+        # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
+        # the actuators at their commands without the extra ones
+        if cl[C_QLOOP] > 0.5:
+            _stage_called(
+                0.0,
+                x,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                no_ext,
+                cl,
+                par,
+                aero_mach,
+                aero,
+                polar_mach,
+                polar,
+                atm,
+                sched_mach,
+                K,
+                q_mach,
+                q_gain,
+                ff_mach,
+                ff_alpha,
+                env_h0,
+                env_dh,
+                env,
+                mach_m0,
+                mach_dm,
+                mtab,
+                ctrl,
+                kk[0],
+                aux,
+                cells,
+            )
+            x[rb.I_Q] = aux[16]
+        _stage_called(
+            0.0,
+            x,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            no_ext,
+            cl,
+            par,
+            aero_mach,
+            aero,
+            polar_mach,
+            polar,
+            atm,
+            sched_mach,
+            K,
+            q_mach,
+            q_gain,
+            ff_mach,
+            ff_alpha,
+            env_h0,
+            env_dh,
+            env,
+            mach_m0,
+            mach_dm,
+            mtab,
+            ctrl,
+            kk[0],
+            aux,
+            cells,
+        )
+        for j in range(3):
+            lim = cl[C_POS + j]
+            x[I_DE + j] = min(max(aux[6 + j], -lim), lim)
+        t = 0.0
+        step = 0
+        max_de = 0.0
+        max_da = 0.0
+        max_dr = 0.0
+        max_b = 0.0
+        max_f = 0.0
+        max_q = 0.0
+        prev_mach, prev_t = 0.0, 0.0
+        done = False
+        stop = False
+        nrows = noise.shape[1] // ng if ng > 0 else 1
+        if mode == GUST_FILTERS:
+            gk.init_gusts(gstate, noise[r], g_coef, 0, 0)
+        while t < t_max and not stop:
+            ug = 0.0
+            vg = 0.0
+            wgs = 0.0
+            pg = 0.0
+            if mode == GUST_FILTERS:
+                Va = math.sqrt(x[rb.I_U] ** 2 + x[rb.I_V] ** 2 + x[rb.I_W] ** 2)
+                kn = 1 + step % (nrows - 1)
+                ug, vg, wgs, pg = gk.advance_gusts_work(
+                    gstate, gwork, Va, rb.air_altitude(x, par), dt, noise[r], g_table, g_coef, 0, kn * ng
+                )
+            if ext.shape[0] == 1:
+                e = ext[0]
+            elif step < ext.shape[0]:
+                e = ext[step]
+            else:
+                e = no_ext
+            if mode == GUST_PAPER:
+                sig = _uniform(env_h0, env_dh, env[0], rb.air_altitude(x, par))
+                kc = int(x[I_S] / cl[C_CELL])
+                if kc >= gust_z.shape[1]:
+                    kc = gust_z.shape[1] - 1
+                wgs = -sig * gust_z[r, kc]
+            for sg in range(4):
+                if sg == 0:
+                    ts = t
+                    for i in range(n):
+                        xs[i] = x[i]
+                else:
+                    wgt = dt if sg == 3 else 0.5 * dt
+                    ts = t + wgt
+                    for i in range(n):
+                        xs[i] = x[i] + wgt * kk[sg - 1, i]
+                cells[4] = 1 if sg == 0 else 0
+                _stage(
+                    ts,
+                    xs,
+                    ug,
+                    vg,
+                    wgs,
+                    pg,
+                    e,
+                    cl,
+                    par,
+                    aero_mach,
+                    aero,
+                    polar_mach,
+                    polar,
+                    atm,
+                    sched_mach,
+                    K,
+                    q_mach,
+                    q_gain,
+                    ff_mach,
+                    ff_alpha,
+                    env_h0,
+                    env_dh,
+                    env,
+                    mach_m0,
+                    mach_dm,
+                    mtab,
+                    ctrl,
+                    kk[sg],
+                    aux,
+                    cells,
+                )
+                if sg > 0:
+                    continue
+                mach = aux[0]
+                de_p = abs(x[I_DE] - aux[9]) / DEG
+                da = abs(x[I_DA]) / DEG
+                drr = abs(x[I_DR]) / DEG
+                max_de = max(max_de, de_p)
+                max_da = max(max_da, da)
+                max_dr = max(max_dr, drr)
+                max_b = max(max_b, abs(aux[4]) / DEG)
+                max_f = max(max_f, abs(aux[5]) / DEG)
+                max_q = max(max_q, abs(aux[1] - Q0) / Q0 * 100.0)
+                for j in range(3):
+                    sat[j] += aux[11 + j]
+                kb = int((mach - demand_m0) / demand_dm)
+                if 0 <= kb < n_demand:
+                    demand[r, kb, 0] = max(demand[r, kb, 0], abs(aux[6] - aux[9]) / DEG)
+                    demand[r, kb, 1] = max(demand[r, kb, 1], abs(aux[7]) / DEG)
+                    demand[r, kb, 2] = max(demand[r, kb, 2], abs(aux[8]) / DEG)
+                    for j in range(3):
+                        demand[r, kb, 3 + j] = max(demand[r, kb, 3 + j], aux[11 + j])
+                if step % record_every == 0 and n_rec[r] < n_record:
+                    row = history[r, n_rec[r]]
+                    row[0] = t
+                    row[1] = mach
+                    row[2] = rb.air_altitude(x, par)
+                    row[3] = aux[15]
+                    row[4] = aux[2] / DEG
+                    row[5] = aux[3] / DEG
+                    row[6] = aux[4] / DEG
+                    row[7] = aux[5] / DEG
+                    row[8] = aux[14] / DEG
+                    row[9] = x[rb.I_P] / DEG
+                    row[10] = x[rb.I_Q] / DEG
+                    row[11] = x[rb.I_R] / DEG
+                    row[12] = aux[1]
+                    row[13] = x[I_DE] / DEG
+                    row[14] = aux[6] / DEG
+                    row[15] = aux[9] / DEG
+                    row[16] = x[I_DA] / DEG
+                    row[17] = aux[7] / DEG
+                    row[18] = x[I_DR] / DEG
+                    row[19] = aux[8] / DEG
+                    row[20] = ctrl[4]
+                    row[21] = ctrl[5]
+                    row[22] = ctrl[6]
+                    row[23] = ctrl[7] / DEG
+                    row[24] = x[rb.I_M]
+                    row[25] = aux[10]
+                    row[26] = x[rb.I_X]
+                    row[27] = x[rb.I_Y]
+                    n_rec[r] += 1
+                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], rb.air_altitude(x, par), x[rb.I_U])
+                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, cause != LOST_NONE, prev_mach, prev_t)
+                prev_mach, prev_t = mach, t  # for the next step's crossing
+                if end != GO_ON:
+                    summary[r, 0] = t_end
+                    summary[r, 1] = m_end
+                    done = end == REACHED
+                    if not done:
+                        summary[r, 13] = cause
+                    stop = True
+                    break
+            if stop:
+                break
+            t, step = rk4_step(x, kk, t, dt, step, n)
+        if not done and not stop:
+            summary[r, 0] = t
+            summary[r, 1] = aux[0]
+            summary[r, 13] = LOST_BY_TIME
+        summary[r, 2] = 1.0 if done else 0.0
+        summary[r, 3] = max_de
+        summary[r, 4] = max_da
+        summary[r, 5] = max_dr
+        summary[r, 6] = max_b
+        summary[r, 7] = max_f
+        summary[r, 8] = max_q
+        ns = max(step, 1)
+        for j in range(3):
+            summary[r, 9 + j] = sat[j] / ns
+        summary[r, 12] = step
+        summary[r, 14] = rb.inertial_speed(x, par)
+        summary[r, 15] = x[rb.I_H]
+        summary[r, 16] = x[rb.I_X]
+        summary[r, 17] = x[rb.I_Y]
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -661,257 +1030,53 @@ def simulate_serial(
     history = np.full((R, n_record, N_REC), np.nan)
     n_rec = np.zeros(R, dtype=np.int64)
     demand = np.zeros((R, n_demand, 6))
-    for r in range(R):
-        cl = cl_all[r]
-        par = par_all[r].copy()
-        K = K_all[r]
-        q_gain = q_gain_all[r]
-        x = x0[r].copy()
-        kk = np.zeros((4, n))
-        xs = np.zeros(n)
-        aux = np.zeros(N_AUX)
-        ctrl = np.zeros(rb.N_CTRL_WIND)
-        Q0 = cl[C_Q0]
-        mode = cl[C_GUST]
-        # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
-        # the actuators at their commands without the extra ones
-        no_ext = np.zeros(3)
-        if cl[C_QLOOP] > 0.5:
-            _stage_called(
-                0.0,
-                x,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                no_ext,
-                cl,
-                par,
-                aero_mach,
-                aero,
-                polar_mach,
-                polar,
-                atm,
-                sched_mach,
-                K,
-                q_mach,
-                q_gain,
-                ff_mach,
-                ff_alpha,
-                env_h0,
-                env_dh,
-                env,
-                mach_m0,
-                mach_dm,
-                mtab,
-                ctrl,
-                kk[0],
-                aux,
-            )
-            x[rb.I_Q] = aux[16]
-        _stage_called(
-            0.0,
-            x,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            no_ext,
-            cl,
-            par,
+    ng = 0
+    for k in range(4):
+        ng += int(g_coef[k, gk.C_ORDER])
+    # every array the loop uses is made here, once per batch: _fly, compiled without numba's reference
+    # counting, makes none (and counts none: the counts' atomic updates cost the loop half its time)
+    work = (
+        np.zeros((4, n)),  # the stages' derivatives
+        np.zeros(n),  # a stage's state
+        np.zeros(n),  # the run's state
+        np.zeros(par_all.shape[1]),  # its parameters (P_MDOT written at every stage)
+        np.zeros(N_AUX),
+        np.zeros(rb.N_CTRL_WIND),
+        np.zeros(3),  # saturated steps
+        np.zeros(3),  # no extra command
+        np.zeros(max(ng, 1)),  # gust filter states
+        np.zeros(gk.N_WORK),  # the filters' scratch
+        np.zeros(_N_CELLS, dtype=np.int64),
+    )
+    _fly(
+        (
+            x0,
+            par_all,
             aero_mach,
             aero,
             polar_mach,
             polar,
             atm,
+            cl_all,
             sched_mach,
-            K,
+            K_all,
             q_mach,
-            q_gain,
+            q_gain_all,
             ff_mach,
             ff_alpha,
-            env_h0,
-            env_dh,
             env,
-            mach_m0,
-            mach_dm,
             mtab,
-            ctrl,
-            kk[0],
-            aux,
-        )
-        for j in range(3):
-            lim = cl[C_POS + j]
-            x[I_DE + j] = min(max(aux[6 + j], -lim), lim)
-        t = 0.0
-        step = 0
-        max_de = 0.0
-        max_da = 0.0
-        max_dr = 0.0
-        max_b = 0.0
-        max_f = 0.0
-        max_q = 0.0
-        sat = np.zeros(3)
-        prev_mach, prev_t = 0.0, 0.0
-        done = False
-        stop = False
-        ng = 0
-        for k in range(4):
-            ng += int(g_coef[k, gk.C_ORDER])
-        gstate = np.zeros(max(ng, 1))
-        gwork = np.empty(gk.N_WORK)  # the filters' scratch, once per run (not per step)
-        nrows = noise.shape[1] // ng if ng > 0 else 1
-        if mode == GUST_FILTERS:
-            gk.init_gusts(gstate, noise[r], g_coef, 0, 0)
-        while t < t_max and not stop:
-            ug = 0.0
-            vg = 0.0
-            wgs = 0.0
-            pg = 0.0
-            if mode == GUST_FILTERS:
-                Va = math.sqrt(x[rb.I_U] ** 2 + x[rb.I_V] ** 2 + x[rb.I_W] ** 2)
-                kn = 1 + step % (nrows - 1)
-                ug, vg, wgs, pg = gk.advance_gusts_work(
-                    gstate, gwork, Va, rb.air_altitude(x, par), dt, noise[r], g_table, g_coef, 0, kn * ng
-                )
-            if ext.shape[0] == 1:
-                e = ext[0]
-            elif step < ext.shape[0]:
-                e = ext[step]
-            else:
-                e = no_ext
-            if mode == GUST_PAPER:
-                sig = _uniform(env_h0, env_dh, env[0], rb.air_altitude(x, par))
-                kc = int(x[I_S] / cl[C_CELL])
-                if kc >= gust_z.shape[1]:
-                    kc = gust_z.shape[1] - 1
-                wgs = -sig * gust_z[r, kc]
-            for sg in range(4):
-                if sg == 0:
-                    ts = t
-                    for i in range(n):
-                        xs[i] = x[i]
-                else:
-                    wgt = dt if sg == 3 else 0.5 * dt
-                    ts = t + wgt
-                    for i in range(n):
-                        xs[i] = x[i] + wgt * kk[sg - 1, i]
-                _stage(
-                    ts,
-                    xs,
-                    ug,
-                    vg,
-                    wgs,
-                    pg,
-                    e,
-                    cl,
-                    par,
-                    aero_mach,
-                    aero,
-                    polar_mach,
-                    polar,
-                    atm,
-                    sched_mach,
-                    K,
-                    q_mach,
-                    q_gain,
-                    ff_mach,
-                    ff_alpha,
-                    env_h0,
-                    env_dh,
-                    env,
-                    mach_m0,
-                    mach_dm,
-                    mtab,
-                    ctrl,
-                    kk[sg],
-                    aux,
-                )
-                if sg > 0:
-                    continue
-                mach = aux[0]
-                de_p = abs(x[I_DE] - aux[9]) / DEG
-                da = abs(x[I_DA]) / DEG
-                drr = abs(x[I_DR]) / DEG
-                max_de = max(max_de, de_p)
-                max_da = max(max_da, da)
-                max_dr = max(max_dr, drr)
-                max_b = max(max_b, abs(aux[4]) / DEG)
-                max_f = max(max_f, abs(aux[5]) / DEG)
-                max_q = max(max_q, abs(aux[1] - Q0) / Q0 * 100.0)
-                for j in range(3):
-                    sat[j] += aux[11 + j]
-                kb = int((mach - demand_m0) / demand_dm)
-                if 0 <= kb < n_demand:
-                    demand[r, kb, 0] = max(demand[r, kb, 0], abs(aux[6] - aux[9]) / DEG)
-                    demand[r, kb, 1] = max(demand[r, kb, 1], abs(aux[7]) / DEG)
-                    demand[r, kb, 2] = max(demand[r, kb, 2], abs(aux[8]) / DEG)
-                    for j in range(3):
-                        demand[r, kb, 3 + j] = max(demand[r, kb, 3 + j], aux[11 + j])
-                if step % record_every == 0 and n_rec[r] < n_record:
-                    row = history[r, n_rec[r]]
-                    row[0] = t
-                    row[1] = mach
-                    row[2] = rb.air_altitude(x, par)
-                    row[3] = aux[15]
-                    row[4] = aux[2] / DEG
-                    row[5] = aux[3] / DEG
-                    row[6] = aux[4] / DEG
-                    row[7] = aux[5] / DEG
-                    row[8] = aux[14] / DEG
-                    row[9] = x[rb.I_P] / DEG
-                    row[10] = x[rb.I_Q] / DEG
-                    row[11] = x[rb.I_R] / DEG
-                    row[12] = aux[1]
-                    row[13] = x[I_DE] / DEG
-                    row[14] = aux[6] / DEG
-                    row[15] = aux[9] / DEG
-                    row[16] = x[I_DA] / DEG
-                    row[17] = aux[7] / DEG
-                    row[18] = x[I_DR] / DEG
-                    row[19] = aux[8] / DEG
-                    row[20] = ctrl[4]
-                    row[21] = ctrl[5]
-                    row[22] = ctrl[6]
-                    row[23] = ctrl[7] / DEG
-                    row[24] = x[rb.I_M]
-                    row[25] = aux[10]
-                    row[26] = x[rb.I_X]
-                    row[27] = x[rb.I_Y]
-                    n_rec[r] += 1
-                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], rb.air_altitude(x, par), x[rb.I_U])
-                end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, cause != LOST_NONE, prev_mach, prev_t)
-                prev_mach, prev_t = mach, t  # for the next step's crossing
-                if end != GO_ON:
-                    summary[r, 0] = t_end
-                    summary[r, 1] = m_end
-                    done = end == REACHED
-                    if not done:
-                        summary[r, 13] = cause
-                    stop = True
-                    break
-            if stop:
-                break
-            t, step = rk4_step(x, kk, t, dt, step, n)
-        if not done and not stop:
-            summary[r, 0] = t
-            summary[r, 1] = aux[0]
-            summary[r, 13] = LOST_BY_TIME
-        summary[r, 2] = 1.0 if done else 0.0
-        summary[r, 3] = max_de
-        summary[r, 4] = max_da
-        summary[r, 5] = max_dr
-        summary[r, 6] = max_b
-        summary[r, 7] = max_f
-        summary[r, 8] = max_q
-        ns = max(step, 1)
-        for j in range(3):
-            summary[r, 9 + j] = sat[j] / ns
-        summary[r, 12] = step
-        summary[r, 14] = rb.inertial_speed(x, par)
-        summary[r, 15] = x[rb.I_H]
-        summary[r, 16] = x[rb.I_X]
-        summary[r, 17] = x[rb.I_Y]
+            noise,
+            g_table,
+            g_coef,
+            gust_z,
+            ext,
+        ),
+        (env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm),
+        (record_every, n_record, n_demand),
+        (summary, history, n_rec, demand),
+        work,
+    )
     return summary, history, n_rec, demand
 
 
