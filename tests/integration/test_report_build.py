@@ -35,7 +35,10 @@ def test_a_section_built_apart_gives_the_same_page(tmp_path, nal, two_sections):
     assert set(apart["section_seconds"]) == set(here["section_seconds"])
     # progress: every step once, numbered against one total
     assert [s[1] for s in steps][:2] == [0, 1] and {s[2] for s in steps} == {3}
-    assert "in a second process" in steps[1][0] and steps[-1][0] == "drawing the figures"
+    # this process draws figures before it waits for the section built apart (if that is not done yet)
+    titles = [s[0] for s in steps]
+    assert "in a second process" in titles[1] and titles[2] == "drawing the figures"
+    assert all(t.startswith("waiting for ") and s[1] == 2 for t, s in zip(titles[3:], steps[3:]))
 
 
 def test_a_vehicle_that_cannot_be_handed_over_is_built_here(tmp_path, nal, two_sections, monkeypatch):
@@ -70,9 +73,10 @@ def test_first_run_notice_and_plain_progress(tmp_path, monkeypatch, two_sections
         r"compiling the numba kernels, once: about \d+ s \(later runs load them from the cache\)", err[0]
     )
     steps = [line for line in err[1:] if line.startswith("report [")]
-    # a "waiting for" line (when the section built apart is not done yet) repeats the last section's number
+    # a "waiting for" line (when the section built apart is not done yet) comes after the figures' step,
+    # with its number
     waits = [re.match(r"report \[(\d)/3\] waiting for ", s) for s in steps]
-    assert all(m.group(1) == "2" for m in waits if m)
+    assert all(m.group(1) == "3" for m in waits if m)
     assert [re.match(r"report \[(\d)/3\]", s).group(1) for s, m in zip(steps, waits) if not m] == ["1", "2", "3"]
     monkeypatch.setattr("spaceplane.kernels.cache.uncached", lambda kernels=None: [])
     assert main(["report", "--out", str(tmp_path / "r"), "--json"]) == 0

@@ -178,6 +178,34 @@ def figure_data_csv(fig) -> str:
     return out.getvalue()
 
 
+def save_pickled(blob: bytes, path) -> dict:
+    """:func:`save` a pickled figure with its data: the job of the report's renderer processes.
+
+    It is kept here, beside :func:`save`, so that a renderer process imports matplotlib and this
+    module alone, not the analyses.
+
+    Parameters
+    ----------
+    blob : bytes
+        A matplotlib Figure pickled by this package's own build (never an input file).
+    path : path
+        Target file, as :func:`save`.
+
+    Examples
+    --------
+    >>> import pickle, tempfile
+    >>> from pathlib import Path
+    >>> fig = new_figure()
+    >>> _ = fig.add_subplot(111).plot([0, 1], [0, 1], label="line")
+    >>> out = Path(tempfile.mkdtemp()) / "f.png"
+    >>> save_pickled(pickle.dumps(fig), out)["dpi"] == SAVE_DPI, out.with_suffix(".csv").exists()
+    (True, True)
+    """
+    import pickle
+
+    return save(pickle.loads(blob), path, data=True)  # noqa: S301 - pickled by this package's build, never an input file
+
+
 def _freeze_layout(fig, dpi: float) -> None:
     """Compute a constrained layout at the saving resolution, then keep it fixed.
 

@@ -14,7 +14,7 @@ from spaceplane import __version__
 from spaceplane._spawned import exit_with_parent
 from spaceplane.io.atomic import atomic_directory, write_text_atomic
 from spaceplane.io.serialize import dumps
-from spaceplane.plots._style import save
+from spaceplane.plots._style import save, save_pickled
 from spaceplane.reference import as_conditions
 from spaceplane.report.html import esc, size_images
 from spaceplane.report.page import index_html as _index_html
@@ -162,14 +162,26 @@ class ReportContext:
 
             blob = pickle.dumps(fig)
             plt.close(fig)
-            self.pending.append((rel, self.renderer.submit(_render, blob, str(self.out / rel))))
+            path = str(self.out / rel)
+            self.pending.append((rel, self.renderer.submit(save_pickled, blob, path), blob, path))
         self.files += [rel, rel.removesuffix(".png") + ".csv"]
         return rel
 
     def wait(self) -> None:
-        """Wait for every figure handed to the renderer; re-raise the first failure."""
-        for rel, future in self.pending:
-            self.figures[rel] = future.result()
+        """Wait for every figure handed to the renderer; re-raise the first failure.
+
+        Meanwhile this process draws the figures the renderer has not started, from the last one
+        back while the renderer goes on from the first: the figures of the last sections do not
+        wait behind the others on one core while this one is idle. Either way a figure is drawn by
+        :func:`~spaceplane.plots._style.save_pickled`, so its file and description are the same.
+        """
+        drawn_here = {
+            rel: save_pickled(blob, path)
+            for rel, future, blob, path in reversed(self.pending)
+            if future.cancel()  # not started by the renderer
+        }
+        for rel, future, _, _ in self.pending:  # in the order the sections made them
+            self.figures[rel] = drawn_here[rel] if rel in drawn_here else future.result()
         self.pending.clear()
 
     def write_text(self, rel: str, text: str) -> str:
@@ -334,13 +346,6 @@ def _flies(name: str, vehicle) -> bool:
     return True if flies is None else bool(flies(vehicle))
 
 
-def _render(blob: bytes, path: str) -> dict:
-    """Renderer process: unpickle a Figure made by this package, save it (atomically), describe it."""
-    import pickle
-
-    return save(pickle.loads(blob), path, data=True)  # noqa: S301 - a figure pickled by this same build, never an input file
-
-
 def _renderer(workers: int):
     import multiprocessing
     import os
@@ -463,11 +468,16 @@ def build_report(
                         for n in SECTIONS
                         if n in PARALLEL_SECTIONS
                     }
+            if progress:
+                progress("drawing the figures", len(SECTIONS), n_steps)
+            t0 = time.perf_counter()
+            ctx.wait()  # this process draws figures too while the section process finishes
+            timings["figures (waiting for the renderers)"] = time.perf_counter() - t0
             for name, job in apart.items():
                 if progress and not job.ready():
                     progress(
                         f"waiting for {importlib.import_module(f'spaceplane.report.sections.{name}').TITLE}",
-                        len(SECTIONS) - 1,
+                        len(SECTIONS),
                         n_steps,
                     )
                 section, files, figures, seconds = job.get()
@@ -475,11 +485,6 @@ def build_report(
                 ctx.files.extend(files)
                 ctx.figures.update(figures)
                 timings[name] = seconds
-            if progress:
-                progress("drawing the figures", len(SECTIONS), n_steps)
-            t0 = time.perf_counter()
-            ctx.wait()
-            timings["figures (waiting for the renderers)"] = time.perf_counter() - t0
             failed = False
         finally:
             if pool is not None:
