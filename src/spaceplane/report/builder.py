@@ -220,7 +220,7 @@ PARALLEL_SECTIONS = ("sixdof",)
 #: Wall time [s] of the first report's numba compiles on 2 cores: the cold report minus the warm one,
 #: as ``benchmarks/bench_report.py`` measures it (scaled to the idle machine by its load factor) and
 #: checks against this figure on each run.
-FIRST_RUN_COMPILE_S = 75.0
+FIRST_RUN_COMPILE_S = 70.0
 
 
 def compile_estimate_s() -> float | None:
