@@ -398,7 +398,8 @@ def _stage(
     ``sched_mach`` (one cell for all), then 1 for the values only the recorder reads too
     (``aux[14]``, the pitch angle). One array: a call of 30 arguments or fewer is one numba can inline.
     """
-    h = rb.air_altitude(x, par)
+    frame = rb.air_frame(x, par)  # the altitude, and over the rotating Earth its axis, for rhs_air too
+    h = frame[0]
     u = x[rb.I_U]
     v = x[rb.I_V]
     w = x[rb.I_W]
@@ -518,7 +519,7 @@ def _stage(
     ctrl[6] = wg
     ctrl[7] = pg if lateral else 0.0
     ctrl[8] = de_trim
-    rb.rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd)
+    rb.rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd, frame)
     # the rigid-body kernel leaves the extra slots at zero; fill them
     xdot[I_DE] = dd_e
     xdot[I_DA] = dd_a
@@ -785,6 +786,7 @@ def _fly(arrays, reals, counts, out, work):
         if mode == GUST_FILTERS:
             gk.init_gusts(gstate, noise[r], g_coef, 0, 0)
         while t < t_max and not stop:
+            h_start = rb.air_altitude(x, par)  # the step start's: the gusts, the recorder, the loss test
             ug = 0.0
             vg = 0.0
             wgs = 0.0
@@ -793,7 +795,7 @@ def _fly(arrays, reals, counts, out, work):
                 Va = math.sqrt(x[rb.I_U] ** 2 + x[rb.I_V] ** 2 + x[rb.I_W] ** 2)
                 kn = 1 + step % (nrows - 1)
                 ug, vg, wgs, pg = gk.advance_gusts_work(
-                    gstate, gwork, Va, rb.air_altitude(x, par), dt, noise[r], g_table, g_coef, 0, kn * ng
+                    gstate, gwork, Va, h_start, dt, noise[r], g_table, g_coef, 0, kn * ng
                 )
             if ext.shape[0] == 1:
                 e = ext[0]
@@ -802,7 +804,7 @@ def _fly(arrays, reals, counts, out, work):
             else:
                 e = no_ext
             if mode == GUST_PAPER:
-                sig = _uniform(env_h0, env_dh, env[0], rb.air_altitude(x, par))
+                sig = _uniform(env_h0, env_dh, env[0], h_start)
                 kc = int(x[I_S] / cl[C_CELL])
                 if kc >= gust_z.shape[1]:
                     kc = gust_z.shape[1] - 1
@@ -875,7 +877,7 @@ def _fly(arrays, reals, counts, out, work):
                     row = history[r, n_rec[r]]
                     row[0] = t
                     row[1] = mach
-                    row[2] = rb.air_altitude(x, par)
+                    row[2] = h_start
                     row[3] = aux[15]
                     row[4] = aux[2] / DEG
                     row[5] = aux[3] / DEG
@@ -902,7 +904,7 @@ def _fly(arrays, reals, counts, out, work):
                     row[26] = x[rb.I_X]
                     row[27] = x[rb.I_Y]
                     n_rec[r] += 1
-                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], rb.air_altitude(x, par), x[rb.I_U])
+                cause = _lost_cause(aux[2] - aux[3], x[rb.I_Q], aux[4], aux[5], h_start, x[rb.I_U])
                 end, t_end, m_end = end_of_step_start(mach, mach_final, t, step, cause != LOST_NONE, prev_mach, prev_t)
                 prev_mach, prev_t = mach, t  # for the next step's crossing
                 if end != GO_ON:

@@ -179,6 +179,7 @@ __all__ = [
     "ATM_ROWS",
     "N_ATM",
     "earth_axis",
+    "air_frame",
     "air_altitude",
     "inertial_speed",
     "rhs",
@@ -363,6 +364,28 @@ def earth_axis(x, par):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def air_frame(x, par):
+    """:func:`air_altitude` and, over the rotating Earth, the :func:`earth_axis` it comes from.
+
+    ``(h_air, r, k_x, k_y, k_z)``, the last four zero (of the state's dtype) over a non-rotating
+    Earth. :func:`rhs_air` takes them, so that a caller that needs the altitude too evaluates the
+    Earth's axis (four sines and cosines) once per state.
+
+    Parameters
+    ----------
+    x : ndarray
+        State (:data:`STATE_NAMES`).
+    par : ndarray, shape (N_PAR,)
+    """
+    if par[P_EARTH] < 2.5:
+        z = 0.0 * x[I_H]
+        return x[I_H], z, z, z, z
+    rr, kx, ky, kz = earth_axis(x, par)
+    ecc2 = par[P_E2]
+    return rr - par[P_RE] * np.sqrt((1.0 - ecc2) / (1.0 - ecc2 * (1.0 - kz * kz))), rr, kx, ky, kz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def air_altitude(x, par):
     """Altitude [m] the air data are taken at: the state's ``h``, or over the rotating Earth
     (``earth = 3``) the height above the ellipsoid along the radial, ``r - b / sqrt(1 - e^2 cos^2 phi_c)``.
@@ -373,11 +396,7 @@ def air_altitude(x, par):
         State (:data:`STATE_NAMES`).
     par : ndarray, shape (N_PAR,)
     """
-    if par[P_EARTH] < 2.5:
-        return x[I_H]
-    rr, kx, ky, kz = earth_axis(x, par)
-    ecc2 = par[P_E2]
-    return rr - par[P_RE] * np.sqrt((1.0 - ecc2) / (1.0 - ecc2 * (1.0 - kz * kz)))
+    return air_frame(x, par)[0]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -430,16 +449,18 @@ def rhs(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot):
     atm : ndarray, shape (N_ATM, n_nodes)
     xdot : ndarray, like ``x``
     """
-    rho, asnd = air_data(atm, par, air_altitude(x, par))
-    rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd)
+    frame = air_frame(x, par)
+    rho, asnd = air_data(atm, par, frame[0])
+    rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd, frame)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd):
-    """:func:`rhs` given the density and speed of sound at :func:`air_altitude` (:func:`air_data`).
+def rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, asnd, frame):
+    """:func:`rhs` given the density and speed of sound at :func:`air_altitude` (:func:`air_data`)
+    and the state's :func:`air_frame`.
 
     For a caller that has them already (the closed loop reads them for its controllers): the same
-    derivatives, bit for bit, without evaluating the atmosphere a second time.
+    derivatives, bit for bit, without evaluating the atmosphere or the Earth's axis a second time.
 
     Parameters
     ----------
@@ -447,6 +468,8 @@ def rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, as
         As :func:`rhs`.
     rho, asnd : float or complex
         ``air_data(atm, par, air_altitude(x, par))``.
+    frame : tuple
+        ``air_frame(x, par)``.
     """
     h = x[I_H]
     u = x[I_U]
@@ -493,10 +516,8 @@ def rhs_air(x, ctrl, par, aero_mach, aero, polar_mach, polar, atm, xdot, rho, as
     Wq = 0.0 * h
     Wr = 0.0 * h
     if rotating:  # the rotating oblate Earth (module notes)
-        rr, kx, ky, kz = earth_axis(x, par)
+        hair, rr, kx, ky, kz = frame  # earth_axis and the height above the ellipsoid along the radial
         om = par[P_OMEGA]
-        ecc2 = par[P_E2]
-        hair = rr - Re * np.sqrt((1.0 - ecc2) / (1.0 - ecc2 * (1.0 - kz * kz)))
         sphi = -kz
         G = par[P_MU] / (rr * rr)
         A = 1.5 * par[P_J2] * (Re / rr) * (Re / rr)
