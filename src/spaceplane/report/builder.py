@@ -173,7 +173,7 @@ class ReportContext:
         Meanwhile this process draws the figures the renderer has not started, from the last one
         back while the renderer goes on from the first: the figures of the last sections do not
         wait behind the others on one core while this one is idle. Either way a figure is drawn by
-        :func:`~spaceplane.plots._style.save_pickled`, so its file and description are the same.
+        ``plots._style.save_pickled``, so its file and description are the same.
         """
         drawn_here = {
             rel: save_pickled(blob, path)
