@@ -636,7 +636,7 @@ def _fly(arrays, reals, counts, out, work):
     Compiled without numba's reference counting (``_nrt=False``): it allocates nothing, its arrays
     (``work``: the scratch) made by :func:`simulate_serial`, which holds them for the call.
     ``arrays``, ``reals``, ``counts``: the arguments of :func:`simulate_serial`, arrays, floats and
-    integers, in its order.
+    integers, in its order (``counts`` then the gust filters' state count).
     """
     (
         x0,
@@ -662,14 +662,11 @@ def _fly(arrays, reals, counts, out, work):
         ext,
     ) = arrays
     env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm = reals
-    record_every, n_record, n_demand = counts
+    record_every, n_record, n_demand, ng = counts
     summary, history, n_rec, demand = out
     kk, xs, x, par, aux, ctrl, sat, no_ext, gstate, gwork, cells = work
     R = x0.shape[0]
     n = x0.shape[1]
-    ng = 0
-    for k in range(4):
-        ng += int(g_coef[k, gk.C_ORDER])
     # Mach cells: one for the grids equal to the schedule's; the feed-forward's (the longest) hunted
     # from the previous stage's cell, where its grid allows (the same cells as the bisection)
     same_q = _same(q_mach, sched_mach)
@@ -702,7 +699,8 @@ def _fly(arrays, reals, counts, out, work):
         mode = cl[C_GUST]
         # the run starts on the trimmed climb: pitching at its q_ref (zero with a held alpha), then
         # the actuators at their commands without the extra ones
-        if cl[C_QLOOP] > 0.5:
+        # (with the Q loop twice: the first evaluation gives q_ref, the second the commands at it)
+        for first in range(2 if cl[C_QLOOP] > 0.5 else 1):
             _stage_called(
                 0.0,
                 x,
@@ -735,39 +733,8 @@ def _fly(arrays, reals, counts, out, work):
                 aux,
                 cells,
             )
-            x[rb.I_Q] = aux[16]
-        _stage_called(
-            0.0,
-            x,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            no_ext,
-            cl,
-            par,
-            aero_mach,
-            aero,
-            polar_mach,
-            polar,
-            atm,
-            sched_mach,
-            K,
-            q_mach,
-            q_gain,
-            ff_mach,
-            ff_alpha,
-            env_h0,
-            env_dh,
-            env,
-            mach_m0,
-            mach_dm,
-            mtab,
-            ctrl,
-            kk[0],
-            aux,
-            cells,
-        )
+            if first == 0 and cl[C_QLOOP] > 0.5:
+                x[rb.I_Q] = aux[16]
         for j in range(3):
             lim = cl[C_POS + j]
             x[I_DE + j] = min(max(aux[6 + j], -lim), lim)
@@ -1075,7 +1042,7 @@ def simulate_serial(
             ext,
         ),
         (env_h0, env_dh, mach_m0, mach_dm, dt, t_max, mach_final, demand_m0, demand_dm),
-        (record_every, n_record, n_demand),
+        (record_every, n_record, n_demand, ng),
         (summary, history, n_rec, demand),
         work,
     )
